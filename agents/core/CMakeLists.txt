@@ -1,0 +1,5 @@
+# datri_base: the small shared base (asserts, config errors, YAML helpers, random numbers) that
+# every core module builds on. It lives here because the agent's frame is where every model starts.
+add_library(datri_base INTERFACE)
+target_include_directories(datri_base INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(datri_base INTERFACE Eigen3::Eigen yaml-cpp)

@@ -1,0 +1,1 @@
+# Deployment assets (scenarios, DDS profiles, scripts) are files, not targets.

@@ -1,0 +1,6 @@
+# Each part joins the build once it has a CMakeLists.txt.
+foreach(part IN ITEMS core node tool tools fastdds cyclonedds inproc)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
