@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Configures and builds datri (Release) into ${DATRI_BUILD_DIR:-build}. Extra arguments go to cmake.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${DATRI_BUILD_DIR:-$root/build}
+jobs=${DATRI_JOBS:-$(nproc)}
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
+cmake --build "$build" -j "$jobs"

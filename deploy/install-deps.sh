@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package datri needs to build, test and run. Idempotent; fails loudly.
+set -euo pipefail
+
+if [[ $(id -u) -ne 0 ]]; then
+  SUDO=sudo
+else
+  SUDO=
+fi
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  # core libraries
+  libeigen3-dev libopencv-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
+  nlohmann-json3-dev
+  # middleware: Fast DDS 2.9 (+ generator, needs a JRE) and Cyclone DDS 0.10 (+ idlc, ddsperf)
+  libfastrtps-dev libfastcdr-dev fastddsgen cyclonedds-dev cyclonedds-tools
+  # learning: libtorch; OpenBLAS so torch does not fall back to reference BLAS (20x slower)
+  libtorch-dev libopenblas0-pthread
+  # tests and benchmarks
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # scripts: the launcher and LAN tests use these
+  iproute2 iptables procps
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if (( ${#missing[@]} == 0 )); then
+  echo "install-deps: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+echo "install-deps: done"
