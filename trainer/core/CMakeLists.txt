@@ -1,0 +1,12 @@
+# datri_trainer_common: the parts of the learner that need no torch (configuration, GAE,
+# running statistics, the env interface and a toy env, the policy file writer).
+add_library(datri_trainer_common config.cc gae.cc running_stats.cc toy_env.cc policy_writer.cc)
+datri_target_defaults(datri_trainer_common)
+target_link_libraries(datri_trainer_common PUBLIC datri_base datri_agents_policy yaml-cpp)
+
+# datri_trainer_core: recurrent MAPPO in libtorch (torch stays private: headers are torch-free).
+if(DATRI_WITH_TORCH)
+  add_library(datri_trainer_core trainer.cc)
+  datri_target_defaults(datri_trainer_core)
+  target_link_libraries(datri_trainer_core PUBLIC datri_trainer_common PRIVATE ${TORCH_LIBRARIES})
+endif()

@@ -1,0 +1,72 @@
+// MAPPO training configuration: every knob of the learner, with defaults, units and ranges.
+// Loaded from YAML (LoadTrainConfig, unknown keys rejected) and checked by Validate.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace datri::trainer {
+
+struct TrainConfig {
+  // --- run ---
+  std::uint64_t seed = 1;        // seeds network init, sampling, minibatch order and the envs
+  int num_threads = 2;           // torch intra-op threads [1, 256]; also set OPENBLAS_NUM_THREADS=1
+  std::string device = "cpu";    // "cpu" | "cuda" (cuda requires a CUDA build and a GPU)
+
+  // --- networks ---
+  std::string architecture = "gru";  // actor: "gru" (MLP encoder + GRU) | "mlp" (stacked obs)
+  std::string activation = "tanh";   // hidden activation: "tanh" | "relu"
+  int encoder_width = 64;        // gru actor: width of each encoder layer [1, 4096]
+  int encoder_layers = 2;        // gru actor: number of encoder layers [1, 8]
+  int gru_hidden = 64;           // gru actor: GRU hidden units [1, 4096]
+  int mlp_width = 256;           // mlp actor: width of each hidden layer [1, 4096]
+  int mlp_layers = 3;            // mlp actor: number of hidden layers [1, 8]
+  int critic_width = 128;        // critic MLP width [1, 4096]
+  int critic_layers = 2;         // critic MLP hidden layers [1, 8]
+  double init_log_std = -0.5;    // initial log standard deviation of the action noise [-5, 2]
+  bool orthogonal_init = true;   // orthogonal weights, zero biases (else torch defaults)
+
+  // --- rollout ---
+  int rollout_length = 64;       // steps per env per update [1, 100000]
+  int sequence_length = 32;      // BPTT chunk length in steps; must divide rollout_length
+
+  // --- PPO ---
+  int num_epochs = 5;            // optimisation passes over each rollout [1, 1000]
+  int num_minibatches = 2;       // minibatches per epoch (of chunks) [1, number of chunks]
+  double actor_lr = 5e-4;        // Adam learning rate of the actor (0, 1]
+  double critic_lr = 5e-4;       // Adam learning rate of the critic (0, 1]
+  double adam_eps = 1e-5;        // Adam epsilon (0, 1]
+  bool lr_decay = false;         // linear decay of both learning rates to 0 over total_updates
+  int total_updates = 1000;      // updates the decay schedule spans [1, 1e9]
+  double gamma = 0.99;           // discount [0, 1]
+  double gae_lambda = 0.95;      // GAE lambda [0, 1]
+  double clip_ratio = 0.2;       // PPO ratio clip epsilon (0, 1]
+  bool clip_value_loss = true;   // clip the (normalised) value change to +-value_clip
+  double value_clip = 0.2;       // value clip range, normalised units (0, 100]
+  double entropy_coef = 0.01;    // entropy bonus weight [0, 10]
+  double value_coef = 1.0;       // value loss weight (critic has its own optimiser) (0, 100]
+  double max_grad_norm = 10.0;   // gradient-norm clip per network (0, 1e6]
+  bool normalize_advantages = true;  // per-minibatch advantage standardisation
+
+  // --- normalisation ---
+  bool value_normalization = true;  // running mean/std of returns; critic predicts normalised
+  bool normalize_observations = true;  // running mean/std of actor observations
+  bool normalize_states = true;     // running mean/std of critic states
+  double obs_clip = 10.0;           // clip of normalised observations/states (0, 1e6]
+};
+
+// Throws datri::ConfigError naming the field (path prefix + field name) on an invalid value.
+void Validate(const TrainConfig& config, std::string_view path = "trainer");
+
+// Reads a TrainConfig from a YAML mapping; missing keys keep defaults, unknown keys are rejected.
+// Does not call Validate.
+TrainConfig LoadTrainConfig(const YAML::Node& node, std::string_view path = "trainer");
+
+// Canonical YAML text of a config (every field) and its 64-bit FNV-1a hash as 16 hex digits.
+std::string TrainConfigToYaml(const TrainConfig& config);
+std::string TrainConfigHash(const TrainConfig& config);
+
+}  // namespace datri::trainer

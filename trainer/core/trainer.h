@@ -1,0 +1,101 @@
+// Recurrent MAPPO (CTDE, parameter sharing) on a VecEnv. One actor is shared by every agent:
+// a dense encoder, a GRU (architecture "gru") or a plain MLP ("mlp", for stacked observations),
+// and a Gaussian head with state-independent log-std. A centralized MLP critic reads each
+// agent's global state; returns are value-normalised (running mean/std). PPO with clipped ratio,
+// GAE that bootstraps truncations but not terminations, chunked BPTT over sequence_length steps
+// from stored hidden states (zeroed at episode starts), entropy bonus, optionally clipped value
+// loss, per-network gradient-norm clipping, Adam and optional linear learning-rate decay.
+//
+// Threads: the trainer calls torch::set_num_threads(config.num_threads); set the environment
+// variable OPENBLAS_NUM_THREADS=1 so OpenBLAS does not start its own pool on top.
+// Torch stays out of this header (pimpl).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/core/policy_file.h"
+#include "trainer/core/config.h"
+#include "trainer/core/env_interface.h"
+
+namespace datri::trainer {
+
+struct UpdateStats {
+  std::int64_t update = 0;        // updates done, including this one
+  std::int64_t global_step = 0;   // env steps so far (vector steps x num_envs)
+  double mean_reward = 0.0;       // mean per-agent reward over the rollout
+  int episodes = 0;               // episodes that ended during the rollout
+  double episode_return = 0.0;    // mean return of those episodes (0 when none ended)
+  double episode_length = 0.0;    // mean length of those episodes, steps
+  double valid_triangulation_rate = 0.0;  // mean of their rates
+  double policy_loss = 0.0;       // means over all minibatches of all epochs
+  double value_loss = 0.0;        // normalised-value units
+  double entropy = 0.0;           // per agent-step, nats
+  double approx_kl = 0.0;         // E[(r - 1) - log r]
+  double clip_fraction = 0.0;     // fraction of samples with |r - 1| > clip_ratio
+  double actor_lr = 0.0;          // learning rate used in this update
+  double fps = 0.0;               // env steps per second (rollout + optimisation)
+  double seconds = 0.0;           // wall time of the update
+};
+
+class Trainer {
+ public:
+  // Validates the config (ConfigError naming the field); seeds everything from config.seed and
+  // resets the envs with it. The env must outlive the trainer.
+  Trainer(const TrainConfig& config, VecEnv& env);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  // Collects rollout_length steps from every env, computes GAE and optimises.
+  UpdateStats RunUpdate();
+
+  std::int64_t global_step() const;
+  std::int64_t num_updates() const;
+  const TrainConfig& config() const;
+
+  // Checkpoint: actor, critic, both optimisers, normalisers, counters, random generator,
+  // rollout carry-over (current observations, hidden states), the env state when the env
+  // supports SaveState, and the config. Written atomically (temp file + rename).
+  void SaveCheckpoint(const std::string& path) const;
+  // Restores a checkpoint written by a trainer with the same network shapes and env spec
+  // (throws std::runtime_error naming the mismatch). The next RunUpdate then continues exactly
+  // as the saved run would have (bit-identical when the env supports LoadState).
+  void LoadCheckpoint(const std::string& path);
+  static TrainConfig ReadCheckpointConfig(const std::string& path);
+
+  // The actor as a policy file for deployed agents (agents/core/policy_file.h), written
+  // atomically; policy_version = num_updates.
+  agents::PolicyFile MakePolicyFile() const;
+  void ExportPolicy(const std::string& path) const;
+
+  // Every actor then critic parameter, flattened (for tests and diagnostics).
+  std::vector<float> ActorParameters() const;
+  std::vector<float> CriticParameters() const;
+  // Deterministic actor forward on `rows` raw observations (normalised inside like in training):
+  // obs [rows*obs_dim], hidden_in [rows*H] -> mean [rows*7] (unclipped), hidden_out [rows*H].
+  // For mlp, H = 0 and the hidden arguments may be null.
+  void ActorForward(const float* obs, const float* hidden_in, int rows, float* mean,
+                    float* hidden_out) const;
+  int hidden_size() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The PPO clipped surrogate exactly as training computes it (for tests):
+//   r = exp(logp_new - logp_old), loss = -mean(min(r A, clip(r, 1-eps, 1+eps) A)),
+//   clip_fraction = mean(|r - 1| > eps), approx_kl = mean((r - 1) - log r).
+struct SurrogateTerms {
+  double loss = 0.0;
+  double clip_fraction = 0.0;
+  double approx_kl = 0.0;
+};
+SurrogateTerms ClippedSurrogate(const std::vector<float>& logp_new,
+                                const std::vector<float>& logp_old,
+                                const std::vector<float>& advantages, double clip_ratio);
+
+}  // namespace datri::trainer
