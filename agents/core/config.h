@@ -1,0 +1,98 @@
+// Configuration of one agent: body dynamics, gimbal, zoom, camera, detection, and the dynamics
+// randomisation used by the curriculum. Defaults are the project's documented defaults.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string_view>
+
+namespace datri::agents {
+
+struct DynamicsConfig {
+  double velocity_time_constant_s = 0.3;  // first-order velocity tracking [s], (0, 10]
+  double accel_limit = 8.0;               // norm of the acceleration [m/s^2], (0, 100]
+  double vel_xy_scale = 6.0;              // world x/y velocity per unit action [m/s], (0, 50]
+  double vel_z_scale = 2.0;               // world z velocity per unit action [m/s], (0, 50]
+  double yaw_rate_scale = 1.0;            // yaw rate per unit action [rad/s], (0, 10]
+  double pan_rate_scale = 1.5;            // gimbal pan rate per unit action [rad/s], (0, 10]
+  double tilt_rate_scale = 1.5;           // gimbal tilt rate per unit action [rad/s], (0, 10]
+  double zoom_rate_scale = 3.0;           // zoom rate per unit action [1/s], (0, 100]
+};
+
+struct GimbalConfig {
+  double pan_limit_deg = 170.0;  // |pan| <= pan_limit_deg [deg], (0, 180]
+  double tilt_min_deg = -90.0;   // lowest tilt (looking down) [deg], [-90, tilt_max_deg]
+  double tilt_max_deg = 60.0;    // highest tilt (looking up) [deg], [tilt_min_deg, 90]
+  double rate_limit = 2.0;       // |pan rate|, |tilt rate| <= rate_limit [rad/s], (0, 20]
+};
+
+struct ZoomConfig {
+  double z_max = 10.0;  // zoom factor range is [1, z_max] [-], [1, 100]
+};
+
+struct CameraConfig {
+  int width_px = 1280;     // image width [px], [16, 16384]
+  int height_px = 720;     // image height [px], [16, 16384]
+  double hfov_deg = 60.0;  // horizontal field of view at zoom 1 [deg], (0, 179]
+  // Principal point [px]; a negative value means the image centre (width/2, height/2).
+  // When given: [0, width_px] resp. [0, height_px].
+  double cx_px = -1.0;
+  double cy_px = -1.0;
+};
+
+struct DetectionConfig {
+  double pixel_sigma_px = 2.0;     // std of the box centre noise per axis [px], [0, 100]
+  double miss_probability = 0.05;  // probability that a visible target is missed, [0, 1]
+  double range_limit = 400.0;      // no detection beyond this camera-target distance [m], (0, 1e5]
+  double min_box_px = 3.0;         // no detection if the box side is smaller [px], [0, 1000]
+  double target_diameter = 0.5;    // target sphere diameter [m], (0, 100]
+};
+
+// Per-episode dynamics randomisation. Each quantity is multiplied by a factor drawn uniformly
+// from [1 + level*(min-1), 1 + level*(max-1)], level in [0, 1] being the curriculum level:
+// level 0 = nominal, level 1 = the full range below. Each bound in (0, 10], min <= 1 <= max.
+struct RandomizationConfig {
+  double time_constant_scale_min = 0.7;
+  double time_constant_scale_max = 1.5;
+  double accel_limit_scale_min = 0.75;
+  double accel_limit_scale_max = 1.25;
+  double action_scale_min = 0.85;  // drawn independently for each of the 7 action dimensions
+  double action_scale_max = 1.15;
+};
+
+struct AgentConfig {
+  DynamicsConfig dynamics;
+  GimbalConfig gimbal;
+  ZoomConfig zoom;
+  CameraConfig camera;
+  DetectionConfig detection;
+  RandomizationConfig randomization;
+};
+
+// Throw datri::ConfigError naming the field as "<path>.<field>" (path may be empty, e.g.
+// Validate(cfg) names "camera.width_px").
+void Validate(const DynamicsConfig& c, std::string_view path = "dynamics");
+void Validate(const GimbalConfig& c, std::string_view path = "gimbal");
+void Validate(const ZoomConfig& c, std::string_view path = "zoom");
+void Validate(const CameraConfig& c, std::string_view path = "camera");
+void Validate(const DetectionConfig& c, std::string_view path = "detection");
+void Validate(const RandomizationConfig& c, std::string_view path = "randomization");
+void Validate(const AgentConfig& c, std::string_view path = "");
+
+// YAML loaders: start from the defaults, overwrite the keys present, reject unknown keys, and
+// validate. `path` is the node's own dotted path, used in error messages.
+DynamicsConfig LoadDynamicsConfig(const YAML::Node& node, std::string_view path = "dynamics");
+GimbalConfig LoadGimbalConfig(const YAML::Node& node, std::string_view path = "gimbal");
+ZoomConfig LoadZoomConfig(const YAML::Node& node, std::string_view path = "zoom");
+CameraConfig LoadCameraConfig(const YAML::Node& node, std::string_view path = "camera");
+DetectionConfig LoadDetectionConfig(const YAML::Node& node, std::string_view path = "detection");
+RandomizationConfig LoadRandomizationConfig(const YAML::Node& node,
+                                            std::string_view path = "randomization");
+AgentConfig LoadAgentConfig(const YAML::Node& node, std::string_view path = "");
+
+// Derived camera numbers.
+double FocalLength0Px(const CameraConfig& c);  // fx0 = fy0 = (width/2) / tan(hfov/2)
+double PrincipalX(const CameraConfig& c);
+double PrincipalY(const CameraConfig& c);
+
+}  // namespace datri::agents

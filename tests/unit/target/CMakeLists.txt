@@ -1,0 +1,5 @@
+add_executable(target_core_test
+  target_motion_test.cc)
+datri_target_defaults(target_core_test)
+target_link_libraries(target_core_test PRIVATE datri_target_core GTest::gtest_main)
+gtest_discover_tests(target_core_test PROPERTIES LABELS unit)
