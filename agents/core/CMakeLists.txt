@@ -3,3 +3,13 @@
 add_library(datri_base INTERFACE)
 target_include_directories(datri_base INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(datri_base INTERFACE Eigen3::Eigen yaml-cpp)
+
+# datri_agents_core: frames, agent state, configuration, body/gimbal/zoom dynamics, camera
+# model and the simulated detector.
+add_library(datri_agents_core
+  config_yaml.cc
+  dynamics.cc
+  camera.cc
+  detection.cc)
+datri_target_defaults(datri_agents_core)
+target_link_libraries(datri_agents_core PUBLIC datri_base Eigen3::Eigen yaml-cpp)
