@@ -1,0 +1,16 @@
+# datri_estimator_core: ray-intersection triangulation, multi-source and angular-only
+# covariance, validity rules, evaluation metrics. Plain structs in and out; no DDS.
+add_library(datri_estimator_core
+  camera_observation.cc
+  config.cc
+  metrics.cc
+  triangulation.cc)
+datri_target_defaults(datri_estimator_core)
+target_link_libraries(datri_estimator_core PUBLIC datri_base Eigen3::Eigen yaml-cpp)
+
+if(DATRI_BUILD_BENCHMARKS)
+  add_executable(estimator_bench estimator_bench.cc)
+  datri_target_defaults(estimator_bench)
+  target_link_libraries(estimator_bench PRIVATE datri_estimator_core benchmark::benchmark
+                                                ${OpenCV_LIBS})
+endif()

@@ -1,0 +1,56 @@
+// Configuration of the estimator: the validity rules of a triangulation and the 1-sigma noise
+// budget of the multi-source covariance (paper, "Analytical Triangulation Covariance").
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <numbers>
+#include <string_view>
+
+namespace datri::estimator {
+
+// Which covariance a triangulation reports.
+enum class CovarianceModel {
+  kMultiSource,  // eqs. 10-14: pixel, pose, gimbal and intrinsics noise through the projection
+  kAngularOnly,  // Gavin et al.: isotropic bearing noise sigma_theta = sigma_pixel / f per ray
+};
+
+const char* ToString(CovarianceModel model);
+
+// Independent 1-sigma noise per component; every field >= 0. The defaults are the project's
+// documented noise budget.
+struct NoiseSigmas {
+  double pixel = 2.0;      // px, detection noise on u and on v; [0, 1e3]
+  double position = 0.5;   // m, camera position error per world axis; [0, 1e3]
+  double attitude = 0.5 * std::numbers::pi / 180.0;  // rad, small camera rotation per camera
+                                                     // axis (isotropic); [0, 0.5]
+  double gimbal = 0.3 * std::numbers::pi / 180.0;  // rad, per gimbal angle: pan about world z,
+                                                   // tilt about camera x; [0, 0.5]
+  double focal = 0.0;  // px, absolute error on fx and on fy; [0, 1e4]
+  double focal_fraction = 0.01;  // 1, error on fx and fy relative to that camera's focal
+                                 // length, added in quadrature to `focal`; [0, 0.5]
+  double principal = 2.0;  // px, error on cx and on cy; [0, 1e3]
+};
+
+struct EstimatorConfig {
+  double min_ray_angle_deg = 2.0;  // deg, the widest pair of rays must subtend at least this
+                                   // angle (lines, so 180 deg counts as 0); [0, 90]
+  double max_condition_number = 1e4;  // 1, cap on the 2-norm condition number of sum_i P_i;
+                                      // with two rays at angle t it equals 2/(1 - cos t), i.e.
+                                      // 3283 at 2 deg; [1, 1e15]
+  double min_depth = 0.1;  // m, the point must lie at least this far in front of every
+                           // camera (z in the camera frame); [0, 1e6]
+  NoiseSigmas sigma;       // noise budget of the covariance
+  CovarianceModel covariance_model = CovarianceModel::kMultiSource;  // "multi_source" or
+                                                                     // "angular_only" in YAML
+};
+
+// Throw datri::ConfigError naming the field (path prefix, e.g. "estimator.sigma.pixel").
+void Validate(const NoiseSigmas& sigma, std::string_view path = "sigma");
+void Validate(const EstimatorConfig& config, std::string_view path = "estimator");
+
+// Start from the defaults, overwrite the keys present, reject unknown keys, then Validate.
+NoiseSigmas LoadNoiseSigmas(const YAML::Node& node, std::string_view path);
+EstimatorConfig LoadEstimatorConfig(const YAML::Node& node, std::string_view path);
+
+}  // namespace datri::estimator

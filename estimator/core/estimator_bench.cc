@@ -1,0 +1,130 @@
+// Per-call cost of triangulation with and without covariance, against OpenCV's linear
+// two-view triangulation on the same inputs.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
+#include <array>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "agents/core/base/rng.h"
+#include "estimator/core/camera_observation.h"
+#include "estimator/core/triangulation.h"
+
+namespace {
+
+using datri::estimator::CameraObservation;
+using datri::estimator::CovarianceModel;
+using datri::estimator::EstimatorConfig;
+
+constexpr double kF0 = 1108.5;
+constexpr int kScenes = 256;
+
+CameraObservation LookAt(const Eigen::Vector3d& p_WC, const Eigen::Vector3d& aim) {
+  CameraObservation c;
+  const Eigen::Vector3d z = (aim - p_WC).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  c.R_WC.col(0) = x;
+  c.R_WC.col(1) = z.cross(x);
+  c.R_WC.col(2) = z;
+  c.p_WC = p_WC;
+  c.fx = c.fy = kF0;
+  c.cx = 640.0;
+  c.cy = 360.0;
+  return c;
+}
+
+// kScenes random scenes of `n` cameras around a target, with noisy detections.
+std::vector<std::array<CameraObservation, 8>> MakeScenes(int n) {
+  datri::Rng rng(42);
+  std::vector<std::array<CameraObservation, 8>> scenes(kScenes);
+  for (auto& s : scenes) {
+    const Eigen::Vector3d t(rng.Uniform(-50, 50), rng.Uniform(-50, 50), rng.Uniform(10, 80));
+    for (int i = 0; i < n; ++i) {
+      const double az = rng.Uniform(0, 6.28);
+      const Eigen::Vector3d p = t + Eigen::Vector3d(80 * std::cos(az), 80 * std::sin(az),
+                                                    rng.Uniform(-20, 20));
+      s[i] = LookAt(p, t + Eigen::Vector3d(rng.Normal(0, 2), rng.Normal(0, 2), 0));
+      s[i].uv = datri::estimator::Project(s[i], t) + Eigen::Vector2d(rng.Normal(0, 2), rng.Normal(0, 2));
+    }
+  }
+  return scenes;
+}
+
+void BM_TriangulateMultiSource(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto scenes = MakeScenes(n);
+  const EstimatorConfig config;
+  int k = 0;
+  for (auto _ : state) {
+    const auto r = datri::estimator::Triangulate(std::span(scenes[k].data(), n), config,
+                                                 CovarianceModel::kMultiSource);
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) % kScenes;
+  }
+}
+BENCHMARK(BM_TriangulateMultiSource)->Arg(2)->Arg(4);
+
+void BM_TriangulateAngularOnly(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto scenes = MakeScenes(n);
+  const EstimatorConfig config;
+  int k = 0;
+  for (auto _ : state) {
+    const auto r = datri::estimator::Triangulate(std::span(scenes[k].data(), n), config,
+                                                 CovarianceModel::kAngularOnly);
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) % kScenes;
+  }
+}
+BENCHMARK(BM_TriangulateAngularOnly)->Arg(2);
+
+void BM_TriangulateRaysOnly(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto scenes = MakeScenes(n);
+  const EstimatorConfig config;
+  int k = 0;
+  for (auto _ : state) {
+    const auto r = datri::estimator::TriangulateRays(std::span(scenes[k].data(), n), config);
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) % kScenes;
+  }
+}
+BENCHMARK(BM_TriangulateRaysOnly)->Arg(2)->Arg(4);
+
+// cv::triangulatePoints (linear DLT) on the same two-view inputs, one point per call; the
+// projection matrices are built outside the timed loop.
+void BM_OpenCvTriangulatePoints(benchmark::State& state) {
+  const auto scenes = MakeScenes(2);
+  std::vector<std::array<cv::Mat, 2>> proj(kScenes);
+  std::vector<std::array<cv::Mat, 2>> pts(kScenes);
+  for (int s = 0; s < kScenes; ++s)
+    for (int i = 0; i < 2; ++i) {
+      const CameraObservation& c = scenes[s][i];
+      const Eigen::Matrix3d r_cw = c.R_WC.transpose();
+      const Eigen::Vector3d t_cw = -r_cw * c.p_WC;
+      cv::Mat p(3, 4, CV_64F);
+      Eigen::Matrix3d k;
+      k << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1;
+      Eigen::Matrix<double, 3, 4> rt;
+      rt << r_cw, t_cw;
+      const Eigen::Matrix<double, 3, 4> m = k * rt;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 4; ++b) p.at<double>(a, b) = m(a, b);
+      proj[s][i] = p;
+      pts[s][i] = (cv::Mat_<double>(2, 1) << c.uv.x(), c.uv.y());
+    }
+  cv::Mat out;
+  int k = 0;
+  for (auto _ : state) {
+    cv::triangulatePoints(proj[k][0], proj[k][1], pts[k][0], pts[k][1], out);
+    benchmark::DoNotOptimize(out.data);
+    k = (k + 1) % kScenes;
+  }
+}
+BENCHMARK(BM_OpenCvTriangulatePoints);
+
+}  // namespace
+
+BENCHMARK_MAIN();

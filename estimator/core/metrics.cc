@@ -1,0 +1,128 @@
+#include "estimator/core/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "agents/core/base/assert.h"
+
+namespace datri::estimator {
+
+void EpisodeAccumulator::Add(bool valid_tri, bool visible, double error_m, int collision_count) {
+  if (valid_tri) {
+    ++valid_steps_;
+    sum_sq_error_ += error_m * error_m;
+    if (first_valid_ < 0) first_valid_ = steps_;
+  } else if (prev_valid_) {
+    ++track_loss_;
+  }
+  if (visible) ++visible_steps_;
+  collisions_ += std::max(0, collision_count);
+  prev_valid_ = valid_tri;
+  ++steps_;
+}
+
+EpisodeMetrics EpisodeAccumulator::EndEpisode() {
+  EpisodeMetrics m;
+  m.steps = steps_;
+  m.valid_steps = valid_steps_;
+  m.visible_steps = visible_steps_;
+  m.has_rmse = valid_steps_ > 0;
+  m.rmse_m = m.has_rmse ? std::sqrt(sum_sq_error_ / valid_steps_) : 0.0;
+  const double per_step = steps_ > 0 ? 100.0 / steps_ : 0.0;
+  m.tri_valid_pct = valid_steps_ * per_step;
+  m.visibility_pct = visible_steps_ * per_step;
+  m.converged = first_valid_ >= 0;
+  m.convergence_steps = m.converged ? first_valid_ : steps_;
+  m.collision_events = collisions_;
+  m.collisions_pct = static_cast<double>(collisions_) * per_step;
+  m.track_loss = track_loss_;
+  *this = EpisodeAccumulator();
+  return m;
+}
+
+double Percentile(const std::vector<double>& sorted, double pct) {
+  DATRI_ASSERT(!sorted.empty(), "Percentile of an empty list");
+  const double pos = std::clamp(pct, 0.0, 100.0) / 100.0 * static_cast<double>(sorted.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  const double t = pos - static_cast<double>(lo);
+  return sorted[lo] + t * (sorted[hi] - sorted[lo]);
+}
+
+MetricSummary ClippedSummary(std::vector<double> values, double lo_pct, double hi_pct) {
+  MetricSummary s;
+  s.n_total = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  s.p_lo = Percentile(values, lo_pct);
+  s.p_hi = Percentile(values, hi_pct);
+  double sum = 0.0;
+  int n = 0;
+  for (double v : values)
+    if (v >= s.p_lo && v <= s.p_hi) {
+      sum += v;
+      ++n;
+    }
+  s.n_kept = n;
+  if (n == 0) return s;
+  s.mean = sum / n;
+  double ss = 0.0;
+  for (double v : values)
+    if (v >= s.p_lo && v <= s.p_hi) ss += (v - s.mean) * (v - s.mean);
+  s.std = std::sqrt(ss / n);
+  return s;
+}
+
+AggregateMetrics MetricsAggregator::Summarize(double lo_pct, double hi_pct) const {
+  AggregateMetrics a;
+  a.episodes = static_cast<int>(episodes_.size());
+  std::vector<double> rmse, valid, vis, conv, coll, loss;
+  for (const EpisodeMetrics& m : episodes_) {
+    if (m.has_rmse) rmse.push_back(m.rmse_m);
+    valid.push_back(m.tri_valid_pct);
+    vis.push_back(m.visibility_pct);
+    conv.push_back(m.convergence_steps);
+    coll.push_back(m.collisions_pct);
+    loss.push_back(m.track_loss);
+  }
+  a.rmse_m = ClippedSummary(std::move(rmse), lo_pct, hi_pct);
+  a.tri_valid_pct = ClippedSummary(std::move(valid), lo_pct, hi_pct);
+  a.visibility_pct = ClippedSummary(std::move(vis), lo_pct, hi_pct);
+  a.convergence_steps = ClippedSummary(std::move(conv), lo_pct, hi_pct);
+  a.collisions_pct = ClippedSummary(std::move(coll), lo_pct, hi_pct);
+  a.track_loss = ClippedSummary(std::move(loss), lo_pct, hi_pct);
+  return a;
+}
+
+TimestepProfile::TimestepProfile(int num_steps)
+    : count_(num_steps, 0),
+      valid_(num_steps, 0),
+      visible_(num_steps, 0),
+      sum_sq_error_(num_steps, 0.0),
+      sum_sqrt_trace_(num_steps, 0.0) {
+  DATRI_ASSERT(num_steps > 0, "TimestepProfile needs at least one step");
+}
+
+void TimestepProfile::Add(int step, bool valid_tri, bool visible, double error_m,
+                          double sqrt_trace_m) {
+  if (step < 0 || step >= num_steps()) return;
+  ++count_[step];
+  if (visible) ++visible_[step];
+  if (valid_tri) {
+    ++valid_[step];
+    sum_sq_error_[step] += error_m * error_m;
+    sum_sqrt_trace_[step] += sqrt_trace_m;
+  }
+}
+
+double TimestepProfile::RmseAt(int k) const {
+  return valid_[k] > 0 ? std::sqrt(sum_sq_error_[k] / valid_[k]) : 0.0;
+}
+double TimestepProfile::SqrtTraceAt(int k) const {
+  return valid_[k] > 0 ? sum_sqrt_trace_[k] / valid_[k] : 0.0;
+}
+double TimestepProfile::VisibilityPctAt(int k) const {
+  return count_[k] > 0 ? 100.0 * visible_[k] / count_[k] : 0.0;
+}
+
+}  // namespace datri::estimator

@@ -1,0 +1,127 @@
+// The evaluation metrics of the paper's Table I, per episode and aggregated over episodes with
+// 5th-95th percentile clipping.
+//
+// Per-episode definitions (an episode has `steps` steps, k = 0 .. steps-1):
+//   rmse_m          sqrt(mean of error_m^2 over the steps with a valid triangulation); an
+//                   episode without a valid step has no RMSE (has_rmse = false) and is left out
+//                   of the RMSE aggregate.
+//   tri_valid_pct   100 * (valid steps) / steps.
+//   visibility_pct  100 * (steps with >= 2 valid detections) / steps.
+//   convergence_steps  number of steps before the first valid triangulation (0 when the first
+//                   step is valid). An episode that never becomes valid is censored at its
+//                   length (convergence_steps = steps) and flagged converged = false; it is
+//                   kept in the aggregate, so failing to converge counts as slow convergence.
+//   collisions_pct  100 * (sum of collision events) / steps.
+//   track_loss      number of valid -> invalid transitions between consecutive steps.
+//
+// Aggregation (per metric, independently): with p5 and p95 the 5th and 95th percentiles of the
+// episode values (linear interpolation between order statistics, as numpy's default), values
+// outside [p5, p95] are discarded and the rest summarised by mean and population standard
+// deviation (divisor n); n_total and n_kept are reported.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace datri::estimator {
+
+struct EpisodeMetrics {
+  int steps = 0;
+  int valid_steps = 0;
+  int visible_steps = 0;
+  bool has_rmse = false;
+  double rmse_m = 0.0;
+  double tri_valid_pct = 0.0;
+  double visibility_pct = 0.0;
+  bool converged = false;
+  int convergence_steps = 0;
+  std::int64_t collision_events = 0;
+  double collisions_pct = 0.0;
+  int track_loss = 0;
+};
+
+// Accumulates one episode at a time; Add is allocation-free.
+class EpisodeAccumulator {
+ public:
+  // valid_tri: the triangulation of this step is valid; visible: >= 2 valid detections;
+  // error_m: |p_WT estimate - truth| (read only when valid_tri); collision_count: collision
+  // events in this step (>= 0).
+  void Add(bool valid_tri, bool visible, double error_m, int collision_count);
+  // Metrics of the steps added since the last EndEpisode (or construction); then resets.
+  EpisodeMetrics EndEpisode();
+  int steps() const { return steps_; }
+
+ private:
+  int steps_ = 0;
+  int valid_steps_ = 0;
+  int visible_steps_ = 0;
+  double sum_sq_error_ = 0.0;
+  int first_valid_ = -1;
+  std::int64_t collisions_ = 0;
+  int track_loss_ = 0;
+  bool prev_valid_ = false;
+};
+
+struct MetricSummary {
+  double mean = 0.0;
+  double std = 0.0;
+  int n_total = 0;  // values given
+  int n_kept = 0;   // values inside [p5, p95]
+  double p_lo = 0.0;
+  double p_hi = 0.0;
+};
+
+// Percentile (0..100) by linear interpolation between order statistics; `sorted` ascending,
+// non-empty.
+double Percentile(const std::vector<double>& sorted, double pct);
+// Clip to [Percentile(lo_pct), Percentile(hi_pct)], then mean and population std. An empty
+// input gives an all-zero summary.
+MetricSummary ClippedSummary(std::vector<double> values, double lo_pct = 5.0,
+                             double hi_pct = 95.0);
+
+struct AggregateMetrics {
+  int episodes = 0;  // N
+  MetricSummary rmse_m;  // over episodes with has_rmse
+  MetricSummary tri_valid_pct;
+  MetricSummary visibility_pct;
+  MetricSummary convergence_steps;
+  MetricSummary collisions_pct;
+  MetricSummary track_loss;
+};
+
+class MetricsAggregator {
+ public:
+  void Add(const EpisodeMetrics& m) { episodes_.push_back(m); }
+  AggregateMetrics Summarize(double lo_pct = 5.0, double hi_pct = 95.0) const;
+  const std::vector<EpisodeMetrics>& episodes() const { return episodes_; }
+
+ private:
+  std::vector<EpisodeMetrics> episodes_;
+};
+
+// Per-timestep averages across episodes (the paper's Fig. 3): at step k, RMSE over the
+// episodes whose step k is valid (sqrt of the mean squared error), mean sqrt(trace(Sigma))
+// over the same episodes, and visibility as the percentage of episodes visible at step k
+// (episodes that ended before k do not count). Storage is allocated once, Add does not
+// allocate; steps >= num_steps are ignored.
+class TimestepProfile {
+ public:
+  explicit TimestepProfile(int num_steps);
+  void Add(int step, bool valid_tri, bool visible, double error_m, double sqrt_trace_m);
+  int num_steps() const { return static_cast<int>(count_.size()); }
+  // Values at step k; 0 where no episode contributed.
+  double RmseAt(int k) const;
+  double SqrtTraceAt(int k) const;
+  double VisibilityPctAt(int k) const;
+  int EpisodesAt(int k) const { return count_[k]; }
+  int ValidAt(int k) const { return valid_[k]; }
+
+ private:
+  std::vector<int> count_;
+  std::vector<int> valid_;
+  std::vector<int> visible_;
+  std::vector<double> sum_sq_error_;
+  std::vector<double> sum_sqrt_trace_;
+};
+
+}  // namespace datri::estimator

@@ -1,0 +1,129 @@
+// Table I metrics on hand-computed episodes, and the 5th-95th percentile clipping on a
+// hand-made list.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "estimator/core/metrics.h"
+
+namespace datri::estimator {
+namespace {
+
+TEST(EstimatorMetricsTest, HandComputedEpisode) {
+  EpisodeAccumulator acc;
+  const bool valid[8] = {false, false, true, true, false, true, true, false};
+  const bool visible[8] = {false, true, true, true, true, true, true, false};
+  const double err[8] = {99, 99, 1, 2, 99, 3, 4, 99};  // 99: ignored (invalid step)
+  const int coll[8] = {0, 0, 1, 0, 0, 0, 2, 0};
+  for (int k = 0; k < 8; ++k) acc.Add(valid[k], visible[k], err[k], coll[k]);
+  const EpisodeMetrics m = acc.EndEpisode();
+  EXPECT_EQ(m.steps, 8);
+  EXPECT_TRUE(m.has_rmse);
+  EXPECT_DOUBLE_EQ(m.rmse_m, std::sqrt((1.0 + 4.0 + 9.0 + 16.0) / 4.0));
+  EXPECT_DOUBLE_EQ(m.tri_valid_pct, 50.0);
+  EXPECT_DOUBLE_EQ(m.visibility_pct, 75.0);
+  EXPECT_TRUE(m.converged);
+  EXPECT_EQ(m.convergence_steps, 2);
+  EXPECT_EQ(m.track_loss, 2);  // steps 3->4 and 6->7
+  EXPECT_EQ(m.collision_events, 3);
+  EXPECT_DOUBLE_EQ(m.collisions_pct, 37.5);
+  // The accumulator starts over.
+  EXPECT_EQ(acc.steps(), 0);
+  acc.Add(true, true, 2.0, 0);
+  const EpisodeMetrics m2 = acc.EndEpisode();
+  EXPECT_EQ(m2.steps, 1);
+  EXPECT_EQ(m2.convergence_steps, 0);
+  EXPECT_DOUBLE_EQ(m2.rmse_m, 2.0);
+  EXPECT_EQ(m2.track_loss, 0);  // ending valid is no loss
+  EXPECT_DOUBLE_EQ(m2.collisions_pct, 0.0);
+}
+
+TEST(EstimatorMetricsTest, NeverValidEpisodeIsCensored) {
+  EpisodeAccumulator acc;
+  for (int k = 0; k < 5; ++k) acc.Add(false, k % 2 == 0, 0.0, 0);
+  const EpisodeMetrics m = acc.EndEpisode();
+  EXPECT_FALSE(m.has_rmse);
+  EXPECT_FALSE(m.converged);
+  EXPECT_EQ(m.convergence_steps, 5);
+  EXPECT_DOUBLE_EQ(m.tri_valid_pct, 0.0);
+  EXPECT_DOUBLE_EQ(m.visibility_pct, 60.0);
+  EXPECT_EQ(m.track_loss, 0);
+}
+
+TEST(EstimatorMetricsTest, PercentileClipping) {
+  // 1 .. 19 and an outlier 100 (n = 20). numpy-style percentiles: p5 at position 0.95 ->
+  // 1.95, p95 at 18.05 -> 19 + 0.05 * 81 = 23.05. Kept: 2 .. 19 (18 values), mean 10.5,
+  // population std sqrt((18^2 - 1) / 12).
+  std::vector<double> v;
+  for (int i = 1; i <= 19; ++i) v.push_back(i);
+  v.push_back(100);
+  std::vector<double> sorted = v;
+  EXPECT_NEAR(Percentile(sorted, 5), 1.95, 1e-12);
+  EXPECT_NEAR(Percentile(sorted, 95), 23.05, 1e-12);
+  EXPECT_DOUBLE_EQ(Percentile(sorted, 0), 1);
+  EXPECT_DOUBLE_EQ(Percentile(sorted, 100), 100);
+  // Order of the input does not matter.
+  std::swap(v[0], v[19]);
+  const MetricSummary s = ClippedSummary(v);
+  EXPECT_EQ(s.n_total, 20);
+  EXPECT_EQ(s.n_kept, 18);
+  EXPECT_NEAR(s.p_lo, 1.95, 1e-12);
+  EXPECT_NEAR(s.p_hi, 23.05, 1e-12);
+  EXPECT_NEAR(s.mean, 10.5, 1e-12);
+  EXPECT_NEAR(s.std, std::sqrt((18.0 * 18.0 - 1.0) / 12.0), 1e-12);
+  // Degenerate lists.
+  EXPECT_EQ(ClippedSummary({}).n_kept, 0);
+  const MetricSummary one = ClippedSummary({4.0});
+  EXPECT_DOUBLE_EQ(one.mean, 4.0);
+  EXPECT_DOUBLE_EQ(one.std, 0.0);
+  const MetricSummary same = ClippedSummary({3.0, 3.0, 3.0});
+  EXPECT_EQ(same.n_kept, 3);
+}
+
+TEST(EstimatorMetricsTest, AggregatorSkipsEpisodesWithoutRmse) {
+  MetricsAggregator agg;
+  EpisodeAccumulator acc;
+  acc.Add(true, true, 3.0, 0);
+  acc.Add(true, true, 4.0, 1);
+  agg.Add(acc.EndEpisode());  // rmse sqrt(12.5), valid 100, coll 50, conv 0
+  acc.Add(false, false, 0.0, 0);
+  acc.Add(false, true, 0.0, 0);
+  agg.Add(acc.EndEpisode());  // no rmse, valid 0, vis 50, conv 2 (censored)
+  const AggregateMetrics a = agg.Summarize();
+  EXPECT_EQ(a.episodes, 2);
+  EXPECT_EQ(a.rmse_m.n_total, 1);
+  EXPECT_DOUBLE_EQ(a.rmse_m.mean, std::sqrt(12.5));
+  EXPECT_EQ(a.tri_valid_pct.n_total, 2);
+  // With two values, p5 and p95 lie strictly inside: both are clipped away unless equal;
+  // with [0, 100] percentiles everything is kept.
+  const AggregateMetrics all = agg.Summarize(0, 100);
+  EXPECT_DOUBLE_EQ(all.tri_valid_pct.mean, 50.0);
+  EXPECT_DOUBLE_EQ(all.tri_valid_pct.std, 50.0);
+  EXPECT_DOUBLE_EQ(all.visibility_pct.mean, 75.0);
+  EXPECT_DOUBLE_EQ(all.convergence_steps.mean, 1.0);
+  EXPECT_DOUBLE_EQ(all.collisions_pct.mean, 25.0);
+  EXPECT_EQ(a.tri_valid_pct.n_kept, 0);
+}
+
+TEST(EstimatorMetricsTest, TimestepProfile) {
+  TimestepProfile prof(3);
+  // Episode A: valid at 0 (err 1, sqrt_tr 0.5), visible-only at 1, invalid at 2.
+  prof.Add(0, true, true, 1.0, 0.5);
+  prof.Add(1, false, true, 0.0, 0.0);
+  prof.Add(2, false, false, 0.0, 0.0);
+  // Episode B: valid at 0 (err 3, sqrt_tr 1.5), valid at 1 (err 2), ends after step 1.
+  prof.Add(0, true, true, 3.0, 1.5);
+  prof.Add(1, true, true, 2.0, 1.0);
+  prof.Add(7, true, true, 2.0, 1.0);  // beyond the profile: ignored
+  EXPECT_DOUBLE_EQ(prof.RmseAt(0), std::sqrt(5.0));
+  EXPECT_DOUBLE_EQ(prof.SqrtTraceAt(0), 1.0);
+  EXPECT_DOUBLE_EQ(prof.RmseAt(1), 2.0);
+  EXPECT_DOUBLE_EQ(prof.VisibilityPctAt(1), 100.0);
+  EXPECT_DOUBLE_EQ(prof.VisibilityPctAt(2), 0.0);
+  EXPECT_EQ(prof.EpisodesAt(2), 1);
+  EXPECT_DOUBLE_EQ(prof.RmseAt(2), 0.0);
+}
+
+}  // namespace
+}  // namespace datri::estimator
