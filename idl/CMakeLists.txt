@@ -1,6 +1,31 @@
+# idl/: wire types (datri.idl), topic table and the vendor-neutral bus with its backends.
+# Vendor code is generated from datri.idl into the build tree by idl/fastdds and idl/cyclonedds.
+set(DATRI_IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/datri.idl CACHE INTERNAL "datri wire types")
+if(DATRI_WITH_CYCLONEDDS)
+  # idlc generates C (the C++ binding is not packaged); needed by idl/cyclonedds.
+  enable_language(C)
+endif()
+
+# Vendor-neutral part shared by all backends: message structs, topic table, options.
+add_library(datri_bus_api STATIC topics.cc bus.cc)
+datri_target_defaults(datri_bus_api)
+
 # Each part joins the build once it has a CMakeLists.txt.
 foreach(part IN ITEMS core node tool tools fastdds cyclonedds inproc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# datri_bus: MakeBus() with every backend that was built.
+add_library(datri_bus STATIC make_bus.cc)
+datri_target_defaults(datri_bus)
+target_link_libraries(datri_bus PUBLIC datri_bus_api datri_bus_inproc)
+if(TARGET datri_bus_fastdds)
+  target_link_libraries(datri_bus PUBLIC datri_bus_fastdds)
+  target_compile_definitions(datri_bus PRIVATE DATRI_BUS_HAVE_FASTDDS=1)
+endif()
+if(TARGET datri_bus_cyclonedds)
+  target_link_libraries(datri_bus PUBLIC datri_bus_cyclonedds)
+  target_compile_definitions(datri_bus PRIVATE DATRI_BUS_HAVE_CYCLONEDDS=1)
+endif()

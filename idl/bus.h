@@ -1,0 +1,151 @@
+// Vendor-neutral publish/subscribe bus.
+//
+//   datri::bus::BusOptions options = datri::bus::BusOptionsFromEnv();   // DATRI_DDS=cyclonedds ...
+//   std::unique_ptr<datri::bus::Bus> bus = datri::bus::MakeBus(options);
+//   auto pub = bus->Publisher<datri::bus::AgentState>(datri::bus::kTopicAgentState);
+//   auto sub = bus->Subscriber<datri::bus::AgentState>(datri::bus::kTopicAgentState);
+//   pub.Publish(state);
+//   if (sub.WaitFor(std::chrono::milliseconds(100))) for (auto& s : sub.Take()) { ... }
+//
+// Topic names, types and QoS come from idl/topics.h. Publishers and subscribers are RAII handles
+// (movable, not copyable); their destructor deletes the vendor entities. They keep the bus's
+// participant alive, so they may outlive the Bus object. Errors (unknown topic, wrong type for a
+// topic, backend not built, vendor failure) throw std::runtime_error with a message that says what
+// and where. A publisher/subscriber object is not to be used from several threads at once;
+// different objects may be used from different threads.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "idl/messages.h"
+#include "idl/topics.h"
+
+namespace datri::bus {
+
+enum class Backend { kFastDds, kCycloneDds, kInproc };
+
+// "fastdds" | "cyclonedds" | "inproc" (case-insensitive; also "fast", "cyclone"); throws otherwise.
+Backend ParseBackend(std::string_view name);
+std::string_view BackendName(Backend backend);
+// Whether the backend was compiled into this build.
+bool BackendAvailable(Backend backend);
+
+struct BusOptions {
+  Backend backend = Backend::kFastDds;
+  // DDS domain id, 0..232 (Fast DDS/Cyclone port mapping limit). inproc: separates buses too.
+  uint32_t domain_id = 0;
+  // IPv4 address of the network interface DDS uses. Default loopback: everything on one host
+  // works without configuration and nothing leaks onto the LAN. "" = all interfaces with the
+  // vendor's default discovery (multicast). For a LAN give the host's address on that LAN.
+  std::string interface = "127.0.0.1";
+  // Unicast discovery peers (IPv4 addresses). Empty: 127.0.0.1 when `interface` is a loopback
+  // address (loopback has no multicast on Linux), else multicast discovery only.
+  std::vector<std::string> peers;
+  // Vendor configuration file that replaces all of the above transport settings:
+  // Fast DDS: an XML profiles file whose participant profile has is_default_profile="true";
+  // Cyclone DDS: a Cyclone XML configuration file. Empty = built-in configuration, except that
+  // for Cyclone a set CYCLONEDDS_URI environment variable is honoured.
+  std::string profile_file;
+};
+
+// `base` overridden by the environment: DATRI_DDS (backend name), DATRI_DDS_DOMAIN,
+// DATRI_DDS_INTERFACE, DATRI_DDS_PEERS (comma-separated), DATRI_DDS_PROFILE. Throws on bad values.
+BusOptions BusOptionsFromEnv(BusOptions base = {});
+
+// ---- Backend interface (implemented by idl/fastdds, idl/cyclonedds, idl/inproc) ----
+
+class PublisherImpl {
+ public:
+  virtual ~PublisherImpl() = default;
+  // `msg` points to the application struct of the topic's type.
+  virtual void Publish(const void* msg) = 0;
+  virtual int MatchedSubscribers() const = 0;
+};
+
+class SubscriberImpl {
+ public:
+  virtual ~SubscriberImpl() = default;
+  // `out` points to a std::vector<T> of the topic's type; new samples are appended.
+  virtual void Take(void* out) = 0;
+  virtual bool WaitFor(std::chrono::nanoseconds timeout) = 0;
+  virtual int MatchedPublishers() const = 0;
+};
+
+template <class T>
+class TopicPublisher {
+ public:
+  explicit TopicPublisher(std::unique_ptr<PublisherImpl> impl) : impl_(std::move(impl)) {}
+  // Sends one message (copied); throws std::runtime_error if the vendor refuses it.
+  void Publish(const T& msg) { impl_->Publish(&msg); }
+  // Subscribers currently matched (discovered) on this topic; for discovery waits and tests.
+  int MatchedSubscribers() const { return impl_->MatchedSubscribers(); }
+
+ private:
+  std::unique_ptr<PublisherImpl> impl_;
+};
+
+template <class T>
+class TopicSubscriber {
+ public:
+  explicit TopicSubscriber(std::unique_ptr<SubscriberImpl> impl) : impl_(std::move(impl)) {}
+  // All samples received since the last call, oldest first (per publisher and key).
+  std::vector<T> Take() {
+    std::vector<T> out;
+    impl_->Take(&out);
+    return out;
+  }
+  // Appends to `out` (lets the caller reuse a vector).
+  void TakeInto(std::vector<T>* out) { impl_->Take(out); }
+  // Blocks until at least one sample is available or `timeout` passed; true if data is available.
+  bool WaitFor(std::chrono::nanoseconds timeout) { return impl_->WaitFor(timeout); }
+  int MatchedPublishers() const { return impl_->MatchedPublishers(); }
+
+ private:
+  std::unique_ptr<SubscriberImpl> impl_;
+};
+
+class Bus {
+ public:
+  virtual ~Bus() = default;
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  template <class T>
+  TopicPublisher<T> Publisher(std::string_view topic) {
+    const TopicInfo& info = FindTopic(topic);
+    CheckTopicType(info, MessageTraits<T>::kType);
+    return TopicPublisher<T>(CreatePublisher(info));
+  }
+
+  template <class T>
+  TopicSubscriber<T> Subscriber(std::string_view topic) {
+    const TopicInfo& info = FindTopic(topic);
+    CheckTopicType(info, MessageTraits<T>::kType);
+    return TopicSubscriber<T>(CreateSubscriber(info));
+  }
+
+  virtual Backend backend() const = 0;
+
+ protected:
+  Bus() = default;
+  // `topic` is an entry of TopicTable(); the type has been checked.
+  virtual std::unique_ptr<PublisherImpl> CreatePublisher(const TopicInfo& topic) = 0;
+  virtual std::unique_ptr<SubscriberImpl> CreateSubscriber(const TopicInfo& topic) = 0;
+};
+
+// Creates a bus of options.backend; throws std::runtime_error if that backend was not built or
+// the vendor fails to start.
+std::unique_ptr<Bus> MakeBus(const BusOptions& options);
+
+// True if `address` is an IPv4 loopback address (127.x.y.z).
+bool IsLoopbackAddress(std::string_view address);
+// The unicast discovery peers for `options` (see BusOptions::peers).
+std::vector<std::string> EffectivePeers(const BusOptions& options);
+
+}  // namespace datri::bus

@@ -1,0 +1,266 @@
+// Fast DDS 2.9 backend.
+//
+// Configuration (unless BusOptions::profile_file gives an XML profile):
+// - transport: one UDPv4 transport restricted to BusOptions::interface (builtin transports, i.e.
+//   shared memory, off: the same path as other vendors and hosts); "" keeps the builtin ones.
+// - discovery: builtin SPDP; unicast initial peers from EffectivePeers() (127.0.0.1 on loopback,
+//   which has no multicast on Linux), ports of participant ids 0..kMaxPeersRange-1.
+// - QoS from the topic table, with explicit resource limits (the Fast DDS default of 10 instances
+//   would silently drop samples of keyed topics), heartbeat period 100 ms (default 3 s),
+//   asynchronous publishing for large-data topics, data sharing off, history memory that may grow
+//   (unbounded sequences).
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "idl/backends.h"
+#include "idl/fastdds/convert.h"
+#include "idl/fastdds/gen/datriPubSubTypes.h"
+
+namespace datri::bus {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::Duration_t;
+
+constexpr uint32_t kMaxPeersRange = 32;  // participant ids probed per unicast peer
+
+[[noreturn]] void Fail(const std::string& what) {
+  throw std::runtime_error("datri bus (fastdds): " + what);
+}
+
+template <class T> struct PubSub;
+template <> struct PubSub<AgentState> { using type = ::datri::AgentStatePubSubType; };
+template <> struct PubSub<TargetState> { using type = ::datri::TargetStatePubSubType; };
+template <> struct PubSub<Detection> { using type = ::datri::DetectionPubSubType; };
+template <> struct PubSub<TargetEstimate> { using type = ::datri::TargetEstimatePubSubType; };
+template <> struct PubSub<Episode> { using type = ::datri::EpisodePubSubType; };
+template <> struct PubSub<Transition> { using type = ::datri::TransitionPubSubType; };
+template <> struct PubSub<PolicyWeights> { using type = ::datri::PolicyWeightsPubSubType; };
+template <> struct PubSub<ChannelStats> { using type = ::datri::ChannelStatsPubSubType; };
+template <> struct PubSub<LinkAgentState> { using type = ::datri::LinkAgentStatePubSubType; };
+template <> struct PubSub<LinkDetection> { using type = ::datri::LinkDetectionPubSubType; };
+
+// Owns the participant, its publisher/subscriber and topics; shared by the bus and every entity.
+class Context {
+ public:
+  explicit Context(const BusOptions& options) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos pqos;
+    if (!options.profile_file.empty()) {
+      if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+        Fail("cannot load XML profiles file '" + options.profile_file + "'");
+      }
+      factory->get_default_participant_qos(pqos);
+    } else {
+      pqos = dds::PARTICIPANT_QOS_DEFAULT;
+      pqos.name("datri");
+      auto& discovery = pqos.wire_protocol().builtin.discovery_config;
+      discovery.leaseDuration = Duration_t(10, 0);
+      discovery.leaseDuration_announcementperiod = Duration_t(1, 0);
+      if (!options.interface.empty()) {
+        auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+        udp->interfaceWhiteList.push_back(options.interface);
+        udp->maxInitialPeersRange = kMaxPeersRange;
+        udp->sendBufferSize = 1 << 21;
+        udp->receiveBufferSize = 1 << 21;
+        pqos.transport().use_builtin_transports = false;
+        pqos.transport().user_transports.push_back(udp);
+      }
+      for (const std::string& peer : EffectivePeers(options)) {
+        rtps::Locator_t locator;
+        if (!rtps::IPLocator::setIPv4(locator, peer)) Fail("bad peer address '" + peer + "'");
+        locator.kind = LOCATOR_KIND_UDPv4;
+        locator.port = 0;  // 0: the well-known ports of participant ids 0..range-1
+        pqos.wire_protocol().builtin.initialPeersList.push_back(locator);
+      }
+    }
+    participant_ = factory->create_participant(options.domain_id, pqos);
+    if (participant_ == nullptr) {
+      Fail("cannot create a participant on domain " + std::to_string(options.domain_id) +
+           " (interface '" + options.interface + "')");
+    }
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      Close();
+      Fail("cannot create publisher/subscriber");
+    }
+  }
+  ~Context() { Close(); }
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  template <class T>
+  dds::Topic* GetTopic(const TopicInfo& info) {
+    std::lock_guard lock(mutex_);
+    const std::string name(info.name);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    dds::TypeSupport type(new typename PubSub<T>::type());
+    if (participant_->find_type(type.get_type_name()) == nullptr &&
+        type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      Fail("cannot register type " + type.get_type_name());
+    }
+    dds::Topic* topic =
+        participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) Fail("cannot create topic '" + name + "'");
+    topics_[name] = topic;
+    return topic;
+  }
+
+  dds::Publisher* publisher() const { return publisher_; }
+  dds::Subscriber* subscriber() const { return subscriber_; }
+
+ private:
+  void Close() {
+    if (participant_ == nullptr) return;
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    participant_ = nullptr;
+  }
+
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, dds::Topic*> topics_;
+};
+
+template <class Qos>
+void ApplyCommonQos(const TopicQos& q, Qos* qos) {
+  qos->reliability().kind = q.reliability == Reliability::kReliable
+                                ? dds::RELIABLE_RELIABILITY_QOS
+                                : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos->reliability().max_blocking_time = Duration_t(1, 0);
+  qos->durability().kind = q.durability == Durability::kTransientLocal
+                               ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                               : dds::VOLATILE_DURABILITY_QOS;
+  qos->history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos->history().depth = q.history_depth;
+  qos->resource_limits().max_samples = q.max_samples;
+  qos->resource_limits().max_instances = q.max_instances;
+  qos->resource_limits().max_samples_per_instance = q.history_depth;
+  qos->resource_limits().allocated_samples = std::min(q.max_samples, 32);
+  qos->endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  qos->data_sharing().off();
+}
+
+template <class T>
+class FastPublisher final : public PublisherImpl {
+ public:
+  FastPublisher(std::shared_ptr<Context> ctx, const TopicInfo& info) : ctx_(std::move(ctx)) {
+    dds::Topic* topic = ctx_->GetTopic<T>(info);
+    dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+    ApplyCommonQos(info.qos, &qos);
+    qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+    if (info.qos.large_data) qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
+    writer_ = ctx_->publisher()->create_datawriter(topic, qos);
+    if (writer_ == nullptr) Fail("cannot create a writer on '" + std::string(info.name) + "'");
+    name_ = info.name;
+  }
+  ~FastPublisher() override { ctx_->publisher()->delete_datawriter(writer_); }
+
+  void Publish(const void* msg) override {
+    fastdds::ToVendor(*static_cast<const T*>(msg), &sample_);
+    if (!writer_->write(&sample_)) Fail("write on '" + name_ + "' failed");
+  }
+  int MatchedSubscribers() const override {
+    dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+ private:
+  std::shared_ptr<Context> ctx_;
+  dds::DataWriter* writer_ = nullptr;
+  std::string name_;
+  typename fastdds::VendorType<T>::type sample_;
+};
+
+template <class T>
+class FastSubscriber final : public SubscriberImpl {
+ public:
+  FastSubscriber(std::shared_ptr<Context> ctx, const TopicInfo& info) : ctx_(std::move(ctx)) {
+    dds::Topic* topic = ctx_->GetTopic<T>(info);
+    dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+    ApplyCommonQos(info.qos, &qos);
+    reader_ = ctx_->subscriber()->create_datareader(topic, qos);
+    if (reader_ == nullptr) Fail("cannot create a reader on '" + std::string(info.name) + "'");
+  }
+  ~FastSubscriber() override { ctx_->subscriber()->delete_datareader(reader_); }
+
+  void Take(void* out) override {
+    auto* v = static_cast<std::vector<T>*>(out);
+    dds::SampleInfo info;
+    while (reader_->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      T msg;
+      fastdds::FromVendor(sample_, &msg);
+      v->push_back(std::move(msg));
+    }
+  }
+  bool WaitFor(std::chrono::nanoseconds timeout) override {
+    if (reader_->get_unread_count() > 0) return true;
+    const int64_t ns = std::max<int64_t>(0, timeout.count());
+    return reader_->wait_for_unread_message(
+        Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
+                   static_cast<uint32_t>(ns % 1'000'000'000)));
+  }
+  int MatchedPublishers() const override {
+    dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+
+ private:
+  std::shared_ptr<Context> ctx_;
+  dds::DataReader* reader_ = nullptr;
+  typename fastdds::VendorType<T>::type sample_;
+};
+
+class FastDdsBus final : public Bus {
+ public:
+  explicit FastDdsBus(const BusOptions& options) : ctx_(std::make_shared<Context>(options)) {}
+  Backend backend() const override { return Backend::kFastDds; }
+
+ protected:
+  std::unique_ptr<PublisherImpl> CreatePublisher(const TopicInfo& topic) override {
+    return VisitMessageType(topic.type, [&]<class T>(std::type_identity<T>)
+                                            -> std::unique_ptr<PublisherImpl> {
+      return std::make_unique<FastPublisher<T>>(ctx_, topic);
+    });
+  }
+  std::unique_ptr<SubscriberImpl> CreateSubscriber(const TopicInfo& topic) override {
+    return VisitMessageType(topic.type, [&]<class T>(std::type_identity<T>)
+                                            -> std::unique_ptr<SubscriberImpl> {
+      return std::make_unique<FastSubscriber<T>>(ctx_, topic);
+    });
+  }
+
+ private:
+  std::shared_ptr<Context> ctx_;
+};
+
+}  // namespace
+
+std::unique_ptr<Bus> MakeFastDdsBus(const BusOptions& options) {
+  return std::make_unique<FastDdsBus>(options);
+}
+
+}  // namespace datri::bus

@@ -1,0 +1,74 @@
+#include "idl/topics.h"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace datri::bus {
+namespace {
+
+// Up to this many agents (and link endpoints per side) per system.
+constexpr int32_t kMaxAgents = 64;
+
+constexpr TopicQos StateQos(int32_t depth, int32_t instances) {
+  return {Reliability::kBestEffort, Durability::kVolatile, depth, instances, depth * instances,
+          false};
+}
+
+constexpr std::array kTopics{
+    // State topics: best-effort, keep-last (old state is worthless once a newer one exists).
+    TopicInfo{kTopicAgentState, MessageType::kAgentState, true, StateQos(4, kMaxAgents)},
+    TopicInfo{kTopicDetection, MessageType::kDetection, true, StateQos(4, kMaxAgents)},
+    TopicInfo{kTopicTargetState, MessageType::kTargetState, false, StateQos(4, 1)},
+    TopicInfo{kTopicTargetEstimate, MessageType::kTargetEstimate, false, StateQos(4, 1)},
+    TopicInfo{kTopicLinkAgentState, MessageType::kLinkAgentState, true, StateQos(4, 512)},
+    TopicInfo{kTopicLinkDetection, MessageType::kLinkDetection, true, StateQos(4, 512)},
+    TopicInfo{kTopicLinkCleanAgentState, MessageType::kLinkAgentState, true, StateQos(4, 512)},
+    TopicInfo{kTopicLinkCleanDetection, MessageType::kLinkDetection, true, StateQos(4, 512)},
+    // Control topics: reliable.
+    // Episode: transient-local so a process that starts mid-episode learns the current one.
+    TopicInfo{kTopicEpisode, MessageType::kEpisode, false,
+              {Reliability::kReliable, Durability::kTransientLocal, 4, 1, 4, false}},
+    // Transition: per agent, deep enough for a few seconds of rollouts at 30 Hz.
+    TopicInfo{kTopicTransition, MessageType::kTransition, true,
+              {Reliability::kReliable, Durability::kVolatile, 256, kMaxAgents, 256 * kMaxAgents,
+               false}},
+    // PolicyWeights: the last version is all that matters; late joiners get it.
+    TopicInfo{kTopicPolicyWeights, MessageType::kPolicyWeights, false,
+              {Reliability::kReliable, Durability::kTransientLocal, 1, 1, 1, true}},
+    TopicInfo{kTopicChannelStats, MessageType::kChannelStats, true,
+              {Reliability::kReliable, Durability::kVolatile, 8, 1024, 8 * 1024, false}},
+};
+
+}  // namespace
+
+std::string_view MessageTypeName(MessageType type) {
+  return VisitMessageType(type, []<class T>(std::type_identity<T>) {
+    return MessageTraits<T>::kName;
+  });
+}
+
+std::span<const TopicInfo> TopicTable() { return kTopics; }
+
+const TopicInfo& FindTopic(std::string_view name) {
+  for (const TopicInfo& t : kTopics) {
+    if (t.name == name) return t;
+  }
+  std::string known;
+  for (const TopicInfo& t : kTopics) {
+    if (!known.empty()) known += ", ";
+    known += t.name;
+  }
+  throw std::runtime_error("datri bus: unknown topic '" + std::string(name) +
+                           "' (known topics: " + known + ")");
+}
+
+void CheckTopicType(const TopicInfo& topic, MessageType type) {
+  if (topic.type != type) {
+    throw std::runtime_error("datri bus: topic '" + std::string(topic.name) + "' carries " +
+                             std::string(MessageTypeName(topic.type)) + ", not " +
+                             std::string(MessageTypeName(type)));
+  }
+}
+
+}  // namespace datri::bus

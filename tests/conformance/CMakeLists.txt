@@ -1,0 +1,39 @@
+# Bus conformance: the same suite against every built backend, conversions per vendor, and
+# Fast DDS <-> Cyclone DDS interoperability (in one process and across processes).
+# Each binary uses its own DDS domain id; the tests of one binary share it, so they hold a
+# RESOURCE_LOCK and never run concurrently with each other (other tests may run alongside).
+add_library(datri_conformance_samples STATIC samples.cc)
+datri_target_defaults(datri_conformance_samples)
+target_link_libraries(datri_conformance_samples PUBLIC datri_bus)
+
+add_executable(bus_conformance_test bus_conformance_test.cc)
+datri_target_defaults(bus_conformance_test)
+target_link_libraries(bus_conformance_test PRIVATE datri_conformance_samples GTest::gtest_main)
+gtest_discover_tests(bus_conformance_test
+  PROPERTIES LABELS conformance RESOURCE_LOCK datri_dds_domain_41 TIMEOUT 60)
+
+add_executable(bus_convert_test convert_test.cc)
+datri_target_defaults(bus_convert_test)
+target_link_libraries(bus_convert_test PRIVATE datri_conformance_samples GTest::gtest_main)
+if(TARGET datri_bus_fastdds)
+  target_compile_definitions(bus_convert_test PRIVATE DATRI_TEST_FASTDDS=1)
+endif()
+if(TARGET datri_bus_cyclonedds)
+  target_compile_definitions(bus_convert_test PRIVATE DATRI_TEST_CYCLONEDDS=1)
+endif()
+gtest_discover_tests(bus_convert_test PROPERTIES LABELS conformance)
+
+if(TARGET datri_bus_fastdds AND TARGET datri_bus_cyclonedds)
+  add_executable(datri_conformance_peer conformance_peer.cc)
+  datri_target_defaults(datri_conformance_peer)
+  target_link_libraries(datri_conformance_peer PRIVATE datri_conformance_samples)
+
+  add_executable(bus_cross_vendor_test cross_vendor_test.cc)
+  datri_target_defaults(bus_cross_vendor_test)
+  target_link_libraries(bus_cross_vendor_test PRIVATE datri_conformance_samples GTest::gtest_main)
+  target_compile_definitions(bus_cross_vendor_test
+    PRIVATE DATRI_PEER_EXE="$<TARGET_FILE:datri_conformance_peer>")
+  add_dependencies(bus_cross_vendor_test datri_conformance_peer)
+  gtest_discover_tests(bus_cross_vendor_test
+    PROPERTIES LABELS conformance RESOURCE_LOCK datri_dds_domain_42 TIMEOUT 60)
+endif()
