@@ -487,6 +487,8 @@ struct Trainer::Impl {
     actor->train();
     critic->train();
     Collect(st);
+    const auto t1 = std::chrono::steady_clock::now();
+    st.rollout_seconds = std::chrono::duration<double>(t1 - t0).count();
     Optimize(st);
     ++updates;
     st.update = updates;
@@ -574,18 +576,18 @@ struct Trainer::Impl {
     critic_opt->load(co_ar);
     global_step = static_cast<std::int64_t>(cnt[1]);
     updates = static_cast<std::int64_t>(cnt[2]);
-    torch::Tensor t;
-    ar.read("obs_rms", t);
-    obs_rms.Deserialize(TensorDoubles(t));
-    ar.read("state_rms", t);
-    state_rms.Deserialize(TensorDoubles(t));
-    ar.read("ret_rms", t);
-    ret_rms.Deserialize(TensorDoubles(t));
-    ar.read("generator", t);
-    gen.set_state(t);
-    torch::Tensor valid, env_state;
-    ar.read("env_state_valid", valid);
-    ar.read("env_state", env_state);
+    // InputArchive::read set_()s into a defined tensor: read each key into a fresh one.
+    auto read = [&](const char* key) {
+      torch::Tensor t;
+      ar.read(key, t);
+      return t;
+    };
+    obs_rms.Deserialize(TensorDoubles(read("obs_rms")));
+    state_rms.Deserialize(TensorDoubles(read("state_rms")));
+    ret_rms.Deserialize(TensorDoubles(read("ret_rms")));
+    gen.set_state(read("generator"));
+    const torch::Tensor valid = read("env_state_valid");
+    const torch::Tensor env_state = read("env_state");
     bool restored = false;
     if (valid.item<int64_t>() == 1) {
       std::vector<std::uint8_t> eb(static_cast<std::size_t>(env_state.numel()));
@@ -593,14 +595,10 @@ struct Trainer::Impl {
       restored = env.LoadState(std::string_view(reinterpret_cast<const char*>(eb.data()), eb.size()));
     }
     if (restored) {
-      ar.read("cur_obs", t);
-      TensorToVec(t, cur_obs, "cur_obs");
-      ar.read("cur_state", t);
-      TensorToVec(t, cur_state, "cur_state");
-      ar.read("cur_h", t);
-      TensorToVec(t, cur_h, "cur_h");
-      ar.read("cur_start", t);
-      TensorToVec(t, cur_start, "cur_start");
+      TensorToVec(read("cur_obs"), cur_obs, "cur_obs");
+      TensorToVec(read("cur_state"), cur_state, "cur_state");
+      TensorToVec(read("cur_h"), cur_h, "cur_h");
+      TensorToVec(read("cur_start"), cur_start, "cur_start");
     } else {
       ResetEnvs(Rng::Derive(cfg.seed, static_cast<std::uint64_t>(updates))());
     }

@@ -38,6 +38,7 @@ struct UpdateStats {
   double actor_lr = 0.0;          // learning rate used in this update
   double fps = 0.0;               // env steps per second (rollout + optimisation)
   double seconds = 0.0;           // wall time of the update
+  double rollout_seconds = 0.0;   // of which collecting the rollout (env + actor + critic)
 };
 
 class Trainer {

@@ -1,0 +1,214 @@
+// Policy file reading and Eigen inference against an independent double-precision reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "agents/core/base/rng.h"
+#include "agents/core/policy.h"
+#include "agents/core/policy_file.h"
+
+namespace datri::agents {
+namespace {
+
+PolicyTensor Random(Rng& rng, const std::string& name, std::vector<std::int64_t> shape) {
+  PolicyTensor t{name, shape, {}};
+  std::int64_t n = 1;
+  for (auto s : shape) n *= s;
+  for (std::int64_t i = 0; i < n; ++i) t.data.push_back(static_cast<float>(rng.Uniform(-0.8, 0.8)));
+  return t;
+}
+
+// obs 3 -> encoder 4 -> GRU 2 -> 7, with observation normalisation.
+PolicyFile SmallGru(std::uint64_t seed) {
+  Rng rng(seed);
+  PolicyFile f;
+  f.architecture = "gru";
+  f.obs_dim = 3;
+  f.hidden_size = 2;
+  f.encoder_layers = 1;
+  f.obs_layout = {{"a", 1}, {"b", 2}};
+  f.obs_mean = {0.5f, -1.0f, 2.0f};
+  f.obs_std = {2.0f, 0.5f, 1.5f};
+  f.obs_clip = 3.0f;
+  f.config_hash = "0123456789abcdef";
+  f.policy_version = 42;
+  f.tensors = {Random(rng, "encoder.0.weight", {4, 3}), Random(rng, "encoder.0.bias", {4}),
+               Random(rng, "gru.weight_ih", {6, 4}),    Random(rng, "gru.weight_hh", {6, 2}),
+               Random(rng, "gru.bias_ih", {6}),         Random(rng, "gru.bias_hh", {6}),
+               Random(rng, "head.weight", {7, 2}),      Random(rng, "head.bias", {7}),
+               Random(rng, "log_std", {7})};
+  return f;
+}
+
+// Straightforward scalar GRU in double, written from the torch documentation formulas.
+void Reference(const PolicyFile& f, const float* obs, const float* h, double* mean, double* h_out) {
+  auto T = [&](const char* n) { return f.Tensor(n).data; };
+  std::vector<double> x(3), e(4);
+  for (int i = 0; i < 3; ++i)
+    x[i] = std::clamp((obs[i] - f.obs_mean[i]) / static_cast<double>(f.obs_std[i]), -3.0, 3.0);
+  const auto w = T("encoder.0.weight"), b = T("encoder.0.bias");
+  for (int o = 0; o < 4; ++o) {
+    double s = b[o];
+    for (int i = 0; i < 3; ++i) s += w[o * 3 + i] * x[i];
+    e[o] = std::tanh(s);
+  }
+  const auto wi = T("gru.weight_ih"), wh = T("gru.weight_hh"), bi = T("gru.bias_ih"),
+             bh = T("gru.bias_hh");
+  auto gi = [&](int row) {
+    double s = bi[row];
+    for (int i = 0; i < 4; ++i) s += wi[row * 4 + i] * e[i];
+    return s;
+  };
+  auto gh = [&](int row) {
+    double s = bh[row];
+    for (int i = 0; i < 2; ++i) s += wh[row * 2 + i] * h[i];
+    return s;
+  };
+  auto sig = [](double v) { return 1.0 / (1.0 + std::exp(-v)); };
+  for (int j = 0; j < 2; ++j) {
+    const double r = sig(gi(j) + gh(j)), z = sig(gi(2 + j) + gh(2 + j));
+    const double n = std::tanh(gi(4 + j) + r * gh(4 + j));
+    h_out[j] = (1 - z) * n + z * h[j];
+  }
+  const auto hw = T("head.weight"), hb = T("head.bias");
+  for (int a = 0; a < 7; ++a) mean[a] = hb[a] + hw[a * 2] * h_out[0] + hw[a * 2 + 1] * h_out[1];
+}
+
+TEST(PolicyFile, RoundTripAndGruForwardMatchesScalarReference) {
+  const PolicyFile f = SmallGru(3);
+  const PolicyFile back = ParsePolicyFile(SerializePolicyFile(f));
+  EXPECT_EQ(back.policy_version, 42);
+  EXPECT_EQ(back.config_hash, f.config_hash);
+  ASSERT_EQ(back.obs_layout.size(), 2u);
+  EXPECT_EQ(back.obs_layout[1].name, "b");
+  EXPECT_EQ(back.Tensor("gru.weight_hh").data, f.Tensor("gru.weight_hh").data);
+  auto p = Policy::FromFile(back, "mem");
+  ASSERT_EQ(p->hidden_size(), 2);
+  Rng rng(9);
+  for (int k = 0; k < 50; ++k) {
+    float obs[3], h[2], mean[7], h2[2];
+    double rm[7], rh[2];
+    for (float& o : obs) o = static_cast<float>(rng.Uniform(-8, 8));  // some get clipped
+    for (float& v : h) v = static_cast<float>(rng.Uniform(-1, 1));
+    Reference(f, obs, h, rm, rh);
+    p->Forward(obs, h, mean, h2);
+    for (int a = 0; a < 7; ++a) EXPECT_NEAR(mean[a], rm[a], 1e-5);
+    for (int j = 0; j < 2; ++j) EXPECT_NEAR(h2[j], rh[j], 1e-5);
+    float act[7], h3[2];
+    p->Act(obs, h, act, h3);
+    for (int a = 0; a < 7; ++a) EXPECT_EQ(act[a], std::clamp(mean[a], -1.0f, 1.0f));
+  }
+}
+
+std::string LoadError(const std::string& bytes) {
+  try {
+    Policy::FromFile(ParsePolicyFile(bytes, "test.pol"), "test.pol");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PolicyFile, ErrorsNameWhatIsWrong) {
+  auto has = [](const std::string& msg, const std::string& part) {
+    return msg.find(part) != std::string::npos;
+  };
+  const std::string good = SerializePolicyFile(SmallGru(1));
+  EXPECT_EQ(LoadError(good), "");
+  std::string bad = good;
+  bad[0] = 'X';
+  EXPECT_TRUE(has(LoadError(bad), "bad magic")) << LoadError(bad);
+  bad = good;
+  bad[8] = 2;  // format version 2
+  EXPECT_TRUE(has(LoadError(bad), "unsupported format version 2")) << LoadError(bad);
+  EXPECT_TRUE(has(LoadError(good.substr(0, good.size() - 5)), "truncated"));
+  EXPECT_TRUE(has(LoadError(good.substr(0, 40)), "truncated"));
+  EXPECT_TRUE(has(LoadError(good.substr(0, 10)), "truncated"));
+  EXPECT_TRUE(has(LoadError(good + "xyz"), "trailing"));
+  EXPECT_TRUE(has(LoadError(bad), "policy file test.pol:")) << LoadError(bad);
+
+  PolicyFile f = SmallGru(1);
+  for (auto& t : f.tensors)
+    if (t.name == "gru.weight_ih") {
+      t.shape = {6, 5};
+      t.data.resize(30, 0.0f);
+    }
+  const std::string shape_err = LoadError(SerializePolicyFile(f));
+  EXPECT_TRUE(has(shape_err, "'gru.weight_ih' has shape [6, 5], expected [6, 4]")) << shape_err;
+
+  f = SmallGru(1);
+  f.tensors.pop_back();
+  EXPECT_TRUE(has(LoadError(SerializePolicyFile(f)), "log_std"));
+  f = SmallGru(1);
+  f.architecture = "lstm";
+  EXPECT_TRUE(has(LoadError(SerializePolicyFile(f)), "unknown architecture 'lstm'"));
+  f = SmallGru(1);
+  f.obs_dim = 4;
+  f.obs_mean.push_back(0.0f);
+  f.obs_std.push_back(1.0f);
+  EXPECT_TRUE(has(LoadError(SerializePolicyFile(f)), "obs_layout dims sum to 3, obs_dim is 4"));
+  EXPECT_THROW(Policy::Load("/nonexistent/x.pol"), std::runtime_error);
+}
+
+// An MLP policy (no hidden state) with identity normalisation against a scalar reference.
+TEST(PolicyFile, MlpForwardMatchesScalarReference) {
+  Rng rng(4);
+  PolicyFile f;
+  f.architecture = "mlp";
+  f.activation = "relu";
+  f.obs_dim = 3;
+  f.hidden_size = 0;
+  f.encoder_layers = 2;
+  f.tensors = {Random(rng, "encoder.0.weight", {5, 3}), Random(rng, "encoder.0.bias", {5}),
+               Random(rng, "encoder.1.weight", {4, 5}), Random(rng, "encoder.1.bias", {4}),
+               Random(rng, "head.weight", {7, 4}),      Random(rng, "head.bias", {7}),
+               Random(rng, "log_std", {7})};
+  f.tensors.back().data.assign(7, -3.0f);  // std 0.0498
+  auto p = Policy::FromFile(ParsePolicyFile(SerializePolicyFile(f)), "mem");
+  EXPECT_EQ(p->hidden_size(), 0);
+  for (int k = 0; k < 20; ++k) {
+    std::vector<double> x(3);
+    float obs[3], mean[7];
+    for (int i = 0; i < 3; ++i) x[i] = obs[i] = static_cast<float>(rng.Uniform(-2, 2));
+    for (int l = 0; l < 3; ++l) {
+      const std::string n = l < 2 ? "encoder." + std::to_string(l) : "head";
+      const auto& w = f.Tensor(n + ".weight");
+      const auto& b = f.Tensor(n + ".bias");
+      std::vector<double> y(static_cast<std::size_t>(w.shape[0]));
+      for (int o = 0; o < w.shape[0]; ++o) {
+        double s = b.data[o];
+        for (int i = 0; i < w.shape[1]; ++i) s += w.data[o * w.shape[1] + i] * x[i];
+        y[o] = l < 2 ? std::max(0.0, s) : s;
+      }
+      x = y;
+    }
+    p->Forward(obs, nullptr, mean, nullptr);
+    for (int a = 0; a < 7; ++a) EXPECT_NEAR(mean[a], x[a], 1e-5);
+  }
+  // Sampling: clip(mean + exp(log_std) N(0,1)); Monte Carlo mean and std per component.
+  float obs[3] = {0.1f, 0.2f, 0.3f}, mean[7], act[7];
+  p->Forward(obs, nullptr, mean, nullptr);
+  Rng srng(5);
+  std::vector<double> sum(7, 0.0), sq(7, 0.0);
+  const int kDraws = 4000;
+  for (int k = 0; k < kDraws; ++k) {
+    p->Sample(obs, nullptr, srng, act, nullptr);
+    for (int a = 0; a < 7; ++a) {
+      EXPECT_LE(std::abs(act[a]), 1.0f);
+      sum[a] += act[a];
+      sq[a] += act[a] * act[a];
+    }
+  }
+  for (int a = 0; a < 7; ++a) {
+    if (std::abs(mean[a]) > 0.8f) continue;  // clipping would bias the moments
+    const double m = sum[a] / kDraws, sd = std::sqrt(sq[a] / kDraws - m * m);
+    EXPECT_NEAR(m, mean[a], 4 * 0.0498 / std::sqrt(kDraws) + 1e-4);
+    EXPECT_NEAR(sd, std::exp(-3.0), 0.004);
+  }
+}
+
+}  // namespace
+}  // namespace datri::agents

@@ -1,0 +1,64 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "agents/core/base/config_error.h"
+#include "trainer/core/toy_env.h"
+#include "trainer/core/trainer.h"
+
+namespace datri::trainer {
+namespace {
+
+// Ratios r = exp(logp_new - logp_old) inside and outside [0.8, 1.2], clip 0.2; by hand:
+//   r=1.1, A= 1: min(1.1, 1.1) =  1.1      r=1.5, A= 1: min(1.5, 1.2)   =  1.2
+//   r=0.5, A= 1: min(0.5, 0.8) =  0.5      r=0.7, A=-1: min(-0.7, -0.8) = -0.8
+//   r=1.5, A=-2: min(-3.0, -2.4) = -3.0    r=0.9, A=-1: min(-0.9, -0.9) = -0.9
+// loss = -(1.1 + 1.2 + 0.5 - 0.8 - 3.0 - 0.9) / 6 = 1.9 / 6; clipped: 1.5, 0.5, 0.7, 1.5 -> 4/6.
+TEST(Ppo, ClippedSurrogateHandValues) {
+  const std::vector<float> r = {1.1f, 1.5f, 0.5f, 0.7f, 1.5f, 0.9f};
+  const std::vector<float> adv = {1, 1, 1, -1, -2, -1};
+  std::vector<float> logp_new, logp_old;
+  for (float x : r) {
+    logp_old.push_back(-1.25f);
+    logp_new.push_back(-1.25f + std::log(x));
+  }
+  const SurrogateTerms s = ClippedSurrogate(logp_new, logp_old, adv, 0.2);
+  EXPECT_NEAR(s.loss, 1.9 / 6.0, 1e-6);
+  EXPECT_NEAR(s.clip_fraction, 4.0 / 6.0, 1e-6);
+  double kl = 0;
+  for (float x : r) kl += (x - 1.0) - std::log(static_cast<double>(x));
+  EXPECT_NEAR(s.approx_kl, kl / 6.0, 1e-6);
+  // Identical policies: loss = -mean(A) = 1/6, nothing clipped, zero KL.
+  const SurrogateTerms z = ClippedSurrogate(logp_old, logp_old, adv, 0.2);
+  EXPECT_NEAR(z.loss, 1.0 / 6.0, 1e-6);
+  EXPECT_EQ(z.clip_fraction, 0.0);
+  EXPECT_NEAR(z.approx_kl, 0.0, 1e-7);
+}
+
+TEST(Ppo, TrainerRejectsBadSetupNamingTheField) {
+  ToyEnvConfig ec;
+  ec.num_envs = 1;
+  ToyPointMassEnv env(ec);
+  TrainConfig c;
+  c.rollout_length = 32;
+  c.sequence_length = 32;
+  c.num_minibatches = 3;  // only 2 chunks (1 env x 2 agents x 1 chunk)
+  try {
+    Trainer t(c, env);
+    FAIL() << "accepted too many minibatches";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "trainer.num_minibatches");
+  }
+  c.num_minibatches = 1;
+  c.device = "cuda";  // CPU-only libtorch here: a clear error, not a crash
+  try {
+    Trainer t(c, env);
+    SUCCEED() << "CUDA is available";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "trainer.device");
+  }
+}
+
+}  // namespace
+}  // namespace datri::trainer
