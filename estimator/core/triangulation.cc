@@ -168,26 +168,38 @@ bool MultiSourceCovariance(std::span<const CameraObservation> cams, const Eigen:
 
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
   for (const CameraObservation& c : cams) {
-    const ProjectionJacobians j = ComputeJacobians(c, p_WT);
-    // Sigma_resid = sigma_pix^2 I + J_theta diag(sigma_theta^2) J_theta^T, expanded per
-    // block; the principal point block is the identity, so it joins the pixel term.
-    const auto j_att = j.J_theta.block<2, 3>(0, kNuisanceAttitude);
-    const auto j_gim = j.J_theta.block<2, 2>(0, kNuisanceGimbal);
-    Eigen::Matrix2d sr = var_pos * (j.J_X * j.J_X.transpose());
+    // The blocks of ComputeJacobians (camera_observation.cc), fused: Sigma_resid = sigma_pix^2 I
+    // + J_theta diag(sigma_theta^2) J_theta^T expanded per block; the principal point block is
+    // the identity, so it joins the pixel term.
+    const Eigen::Vector3d d_w = p_WT - c.p_WC;
+    const Eigen::Vector3d x_c = c.R_WC.transpose() * d_w;
+    const double inv_z = 1.0 / x_c.z();
+    const double xn = x_c.x() * inv_z;
+    const double yn = x_c.y() * inv_z;
+    Matrix23d a;
+    a << c.fx * inv_z, 0.0, -c.fx * xn * inv_z,  //
+        0.0, c.fy * inv_z, -c.fy * yn * inv_z;
+    const Matrix23d j_x = a * c.R_WC.transpose();
+    Eigen::Matrix3d skew;
+    skew << 0.0, -x_c.z(), x_c.y(),  //
+        x_c.z(), 0.0, -x_c.x(),      //
+        -x_c.y(), x_c.x(), 0.0;
+    const Matrix23d j_att = a * skew;
+    Eigen::Matrix2d j_gim;
+    j_gim.col(0) = -(j_x * Eigen::Vector3d(-d_w.y(), d_w.x(), 0.0));
+    j_gim.col(1) = a * Eigen::Vector3d(0.0, x_c.z(), -x_c.y());
+    Eigen::Matrix2d sr = var_pos * (j_x * j_x.transpose());
     sr.noalias() += var_att * (j_att * j_att.transpose());
     sr.noalias() += var_gim * (j_gim * j_gim.transpose());
-    const double xn = j.J_theta(0, kNuisanceFocal);
-    const double yn = j.J_theta(1, kNuisanceFocal + 1);
     sr(0, 0) += var_pix + (var_focal_abs + frac2 * c.fx * c.fx) * xn * xn;
     sr(1, 1) += var_pix + (var_focal_abs + frac2 * c.fy * c.fy) * yn * yn;
-    // 2x2 inverse.
     const double det = sr(0, 0) * sr(1, 1) - sr(0, 1) * sr(1, 0);
     if (!(det > 0.0)) return false;
     Eigen::Matrix2d w;
     w << sr(1, 1), -sr(0, 1), -sr(1, 0), sr(0, 0);
     w /= det;
-    const Eigen::Matrix<double, 3, 2> jt_w = j.J_X.transpose() * w;
-    h.noalias() += jt_w * j.J_X;
+    const Eigen::Matrix<double, 3, 2> jt_w = j_x.transpose() * w;
+    h.noalias() += jt_w * j_x;
   }
   Eigen::Matrix3d out;
   if (!InvertSpd(0.5 * (h + h.transpose()), &out)) return false;
