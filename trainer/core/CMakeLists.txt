@@ -10,3 +10,6 @@ if(DATRI_WITH_TORCH)
   datri_target_defaults(datri_trainer_core)
   target_link_libraries(datri_trainer_core PUBLIC datri_trainer_common PRIVATE ${TORCH_LIBRARIES})
 endif()
+
+# The vectorized environment (no torch).
+add_subdirectory(env)

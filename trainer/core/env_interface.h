@@ -71,6 +71,8 @@ class VecEnv {
   virtual void Reset(std::uint64_t seed, float* obs, float* state) = 0;
   // Advances every env by one step with the given actions, auto-resetting finished envs.
   virtual void Step(const float* actions, const StepOutput& out) = 0;
+  // The trainer's global step counter (one step = one Step of every env), for a curriculum.
+  virtual void SetGlobalStep(std::int64_t /*global_step*/) {}
   // Optional: the full simulator state (including random generators), so a run resumed from a
   // checkpoint continues bit-identically. Return false when unsupported; the trainer then
   // resets the envs on resume (parameters are restored exactly, the world is not).

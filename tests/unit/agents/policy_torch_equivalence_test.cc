@@ -17,6 +17,7 @@ namespace datri::agents {
 namespace {
 
 void CheckEquivalence(trainer::TrainConfig c) {
+  c.num_threads = 1;
   c.rollout_length = 16;
   c.sequence_length = 8;
   c.num_epochs = 1;

@@ -13,6 +13,7 @@ namespace {
 TrainConfig SmallConfig() {
   TrainConfig c;
   c.seed = 21;
+  c.num_threads = 1;
   c.rollout_length = 32;
   c.sequence_length = 16;
   c.num_epochs = 2;

@@ -18,10 +18,10 @@ TEST(Training, GruMappoImprovesOnTheToyEnv) {
   ToyPointMassEnv env(ec);
   TrainConfig c;
   c.seed = 3;
-  c.num_threads = 2;
+  c.num_threads = 1;  // ctest runs suites side by side; torch threads would oversubscribe
   Trainer trainer(c, env);
-  const int kUpdates = 12;
-  double first = 0.0, last = 0.0;
+  const int kUpdates = 20;
+  double first_reward = 0.0, last_reward = 0.0, first_return = 0.0, last_return = 0.0;
   for (int u = 0; u < kUpdates; ++u) {
     const UpdateStats s = trainer.RunUpdate();
     std::printf("update %2d step %6lld reward %.4f return %.3f len %.1f pl %.4f vl %.4f ent %.3f "
@@ -29,10 +29,20 @@ TEST(Training, GruMappoImprovesOnTheToyEnv) {
                 u, static_cast<long long>(s.global_step), s.mean_reward, s.episode_return,
                 s.episode_length, s.policy_loss, s.value_loss, s.entropy, s.approx_kl,
                 s.clip_fraction, s.fps, s.rollout_seconds, s.seconds);
-    if (u == 0) first = s.mean_reward;
-    if (u >= kUpdates - 2) last += s.mean_reward / 2.0;
+    ASSERT_GT(s.episodes, 0);
+    if (u == 0) {
+      first_reward = s.mean_reward;
+      first_return = s.episode_return;
+    }
+    if (u >= kUpdates - 3) {
+      last_reward += s.mean_reward / 3.0;
+      last_return += s.episode_return / 3.0;
+    }
   }
-  EXPECT_GT(last - first, 0.0);
+  // Measured (seed 3): episode return -42.8 -> -8.9 (margin 33.9), mean reward -1.07 -> -0.41
+  // (margin 0.66). Asserted with slack for other platforms' floating-point differences.
+  EXPECT_GT(last_return - first_return, 20.0);
+  EXPECT_GT(last_reward - first_reward, 0.4);
 }
 
 }  // namespace

@@ -1,0 +1,46 @@
+// The one configuration of the simulated world, shared by the vectorized simulator, datri-eval,
+// datri-train and the scenario files of the distributed system. Every field has a default (the
+// project's documented defaults) and is validated with its dotted path.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <yaml-cpp/yaml.h>
+
+#include "agents/core/config.h"
+#include "agents/core/task_config.h"
+#include "channel/core/config.h"
+#include "estimator/core/config.h"
+#include "target/core/config.h"
+#include "trainer/core/env/curriculum.h"
+#include "trainer/core/env/episode_config.h"
+
+namespace datri::trainer {
+
+struct EnvConfig {
+  int num_agents = 2;           // C, [2, 4]
+  double dt_s = 1.0 / 30.0;     // step duration [s], (0, 1]
+  double episode_s = 20.0;      // episode length before truncation [s], (0, 3600]
+  double velocity_noise_mps = 0.2;  // 1 sigma velocity noise of the noisy path [m/s], [0, 10]
+  agents::AgentConfig agent;
+  target::TargetConfig target;
+  channel::ChannelConfig channel;
+  estimator::EstimatorConfig estimator;  // noise budget, validity rules, covariance model
+  agents::ObservationConfig observation;
+  agents::RewardConfig reward;
+  TerminationConfig termination;
+  SpawnConfig spawn;
+  CurriculumConfig curriculum;
+
+  int EpisodeSteps() const;
+};
+
+void Validate(const EnvConfig& c);
+// Reads an EnvConfig from a mapping (missing fields keep defaults; unknown keys rejected).
+EnvConfig LoadEnvConfig(const YAML::Node& node, std::string_view path = "");
+EnvConfig LoadEnvConfigFile(const std::string& file);
+// One line naming the settings that distinguish the paper's conditions (for logs and reports).
+std::string SummarizeEnvConfig(const EnvConfig& c);
+
+}  // namespace datri::trainer

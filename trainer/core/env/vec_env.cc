@@ -1,0 +1,449 @@
+#include "trainer/core/env/vec_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "agents/core/base/assert.h"
+#include "agents/core/base/rng.h"
+#include "agents/core/camera.h"
+#include "agents/core/detection.h"
+#include "agents/core/dynamics.h"
+#include "agents/core/frames.h"
+#include "agents/core/record.h"
+#include "agents/core/reward.h"
+#include "channel/core/delay_stream.h"
+#include "channel/core/dual_path.h"
+#include "estimator/core/triangulation.h"
+
+namespace datri::trainer {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kMaxAgents = agents::kMaxAgents;
+constexpr double kPreRollS = 1.0;  // records exist from before the episode: generated at -1 s
+constexpr int kStreamCapacity = 16;
+constexpr int kTrueAgentDim = 15;
+
+using RecordPair = channel::CleanNoisy<agents::AgentRecord>;
+using Stream = channel::DelayStream<RecordPair, kStreamCapacity>;
+
+int StateDim(int c) { return kTrueAgentDim * c + 6 + 5 + 1 + (c - 1); }
+
+float F(double x) { return static_cast<float>(x); }
+
+}  // namespace
+
+const char* ToString(EndReason r) {
+  switch (r) {
+    case EndReason::kNone: return "none";
+    case EndReason::kTruncated: return "truncated";
+    case EndReason::kCrash: return "crash";
+    case EndReason::kOutOfBounds: return "out_of_bounds";
+    case EndReason::kTargetLost: return "target_lost";
+  }
+  return "unknown";
+}
+
+struct VectorEnv::World {
+  World(const EnvConfig& c, int frame_dim)
+      : target(c.target) {
+    const int n = c.num_agents;
+    links.reserve(static_cast<std::size_t>(n * n));
+    for (int src = 0; src < n; ++src)
+      for (int dst = 0; dst < n; ++dst)
+        links.emplace_back(src == dst ? c.channel.ego : c.channel.inter_agent, 0);
+    for (int src = 0; src < n; ++src) to_estimator.emplace_back(c.channel.inter_agent, 0);
+    for (int i = 0; i < n; ++i) stacks.emplace_back(frame_dim, c.observation.stack_k,
+                                                    c.observation.stack_skip);
+    frame.assign(static_cast<std::size_t>(frame_dim), 0.0f);
+  }
+
+  std::uint64_t seed = 0;        // world seed = env seed + world index
+  std::uint64_t episode_index = 0;
+  Rng rng;
+  CurriculumLevels levels{};
+  double t = 0.0;
+  int step = 0;
+
+  std::array<agents::AgentState, kMaxAgents> agents{};
+  std::array<agents::DynamicsParams, kMaxAgents> dynamics{};
+  std::array<agents::Action, kMaxAgents> prev_action{};
+  std::array<agents::Detection, kMaxAgents> detection{};
+  std::array<RecordPair, kMaxAgents> records{};
+  std::array<double, kMaxAgents> lost_s{};
+  target::TargetMotion target;
+
+  std::vector<Stream> links;         // links[src * C + dst]; src == dst is the ego stream
+  std::vector<Stream> to_estimator;  // agent -> estimator
+  std::array<agents::AgentView, kMaxAgents> view{};        // noisy path (observations)
+  std::array<agents::AgentView, kMaxAgents> clean_view{};  // clean path (privileged reward)
+  estimator::TriangulationResult estimate;
+  int estimator_detections = 0;
+
+  std::vector<agents::FrameStack> stacks;
+  std::vector<float> frame;
+
+  estimator::EpisodeAccumulator accumulator;
+  estimator::EpisodeMetrics last_episode;
+  StepMetrics last_step;
+  double episode_return = 0.0;
+};
+
+VectorEnv::VectorEnv(const EnvConfig& config, int num_envs, int threads)
+    : config_(config), num_envs_(num_envs), pool_(threads) {
+  Validate(config_);
+  if (num_envs < 1) throw ConfigError("num_envs", "must be >= 1");
+  frame_dim_ = agents::FrameDim(config_.num_agents, config_.observation);
+  obs_dim_ = agents::ObservationDim(config_.num_agents, config_.observation);
+  state_dim_ = StateDim(config_.num_agents);
+  layout_ = agents::FrameLayout(config_.num_agents, config_.observation);
+  levels_ = LevelsAt(config_.curriculum, 0.0);
+  worlds_.reserve(static_cast<std::size_t>(num_envs));
+  for (int e = 0; e < num_envs; ++e) worlds_.push_back(std::make_unique<World>(config_, frame_dim_));
+}
+
+VectorEnv::~VectorEnv() = default;
+
+EnvSpec VectorEnv::Spec() const {
+  EnvSpec s;
+  s.num_envs = num_envs_;
+  s.num_agents = config_.num_agents;
+  s.obs_dim = obs_dim_;
+  s.state_dim = state_dim_;
+  s.action_dim = kActionDim;
+  for (int k = 0; k < config_.observation.stack_k; ++k)
+    for (const auto& b : layout_)
+      s.obs_layout.push_back({config_.observation.stack_k > 1
+                                  ? b.name + "@t-" + std::to_string(k * config_.observation.stack_skip)
+                                  : b.name,
+                              b.dim});
+  return s;
+}
+
+void VectorEnv::SetGlobalStep(std::int64_t global_step) {
+  levels_ = LevelsAt(config_.curriculum, static_cast<double>(global_step));
+}
+
+void VectorEnv::Reset(std::uint64_t seed, float* obs, float* state) {
+  auto body = [&](int b, int e) {
+    for (int w = b; w < e; ++w) {
+      World& world = *worlds_[w];
+      world.seed = seed + static_cast<std::uint64_t>(w);
+      world.episode_index = 0;
+      ResetWorld(world);
+      const std::size_t c = static_cast<std::size_t>(config_.num_agents);
+      WriteObservations(world, obs + w * c * obs_dim_, true);
+      WriteState(world, state + w * c * state_dim_);
+    }
+  };
+  pool_.ParallelFor(num_envs_, body);
+}
+
+void VectorEnv::ResetWorld(World& w) {
+  const EnvConfig& c = config_;
+  const int n = c.num_agents;
+  w.rng = Rng::Derive(w.seed, w.episode_index);
+  ++w.episode_index;
+  w.levels = levels_;
+  w.t = 0.0;
+  w.step = 0;
+  w.episode_return = 0.0;
+  w.last_step = StepMetrics{};
+  auto L = [&](CurriculumDim d) { return Level(w.levels, d); };
+
+  w.target.Reset(w.rng, L(CurriculumDim::kTargetMotion));
+  const Eigen::Vector3d p_T = w.target.state().p_W;
+
+  // Agents on a ring around the target, separated, pointing at it up to the curriculum error.
+  const double max_err = DegToRad(c.spawn.max_pointing_error_deg) * L(CurriculumDim::kInitialPointing);
+  const double range_hi =
+      c.spawn.min_range_m +
+      (c.spawn.max_range_m - c.spawn.min_range_m) * std::max(0.25, L(CurriculumDim::kInitialPointing));
+  for (int i = 0; i < n; ++i) {
+    agents::AgentState& s = w.agents[i];
+    Eigen::Vector3d p;
+    for (int attempt = 0; attempt < 32; ++attempt) {
+      const double bearing = w.rng.Uniform(-kPi, kPi);
+      const double range = w.rng.Uniform(c.spawn.min_range_m, range_hi);
+      p = Eigen::Vector3d(p_T.x() + range * std::cos(bearing), p_T.y() + range * std::sin(bearing),
+                          w.rng.Uniform(c.spawn.min_altitude_m, c.spawn.max_altitude_m));
+      bool ok = true;
+      for (int j = 0; j < i; ++j)
+        ok = ok && (p - w.agents[j].p_W).norm() >= c.spawn.min_separation_m;
+      if (ok) break;
+    }
+    const Eigen::Vector3d to_T = p_T - p;
+    const double yaw = std::atan2(to_T.y(), to_T.x()) + max_err * w.rng.Uniform(-1.0, 1.0);
+    const double elevation = std::atan2(to_T.z(), to_T.head<2>().norm());
+    s = agents::AgentState{};
+    s.p_W = p;
+    s.q_WB = QuatFromYaw(yaw);
+    s.pan = max_err * w.rng.Uniform(-1.0, 1.0);
+    s.tilt = std::clamp(elevation + max_err * w.rng.Uniform(-1.0, 1.0),
+                        DegToRad(c.agent.gimbal.tilt_min_deg), DegToRad(c.agent.gimbal.tilt_max_deg));
+    s.zoom = 2.0;
+    w.dynamics[i] = agents::SampleDynamicsParams(c.agent, L(CurriculumDim::kDynamicsRandomization), w.rng);
+    w.prev_action[i] = agents::Action{};
+    w.lost_s[i] = 0.0;
+  }
+
+  const double delay = L(CurriculumDim::kCommDelay), drop = L(CurriculumDim::kCommDropout);
+  std::uint64_t stream_id = 1000;
+  auto reset_stream = [&](Stream& s) {
+    s.Reset(Rng::Derive(w.seed, (w.episode_index << 8) + stream_id++)());
+    s.SetDelayScale(delay);
+    s.SetDropScale(drop);
+  };
+  for (auto& s : w.links) reset_stream(s);
+  for (auto& s : w.to_estimator) reset_stream(s);
+
+  // Pre-roll: each stream holds a record generated before the episode (AoI starts at ~1 s).
+  Perceive(w);
+  w.accumulator = estimator::EpisodeAccumulator{};
+}
+
+void VectorEnv::Perceive(World& w) {
+  const EnvConfig& c = config_;
+  const int n = c.num_agents;
+  const double s_noise = Level(w.levels, CurriculumDim::kObservationNoise);
+  const double miss = Level(w.levels, CurriculumDim::kDetectionDropout);
+  const agents::RecordNoise noise =
+      agents::RecordNoiseFromSigmas(c.estimator.sigma, c.velocity_noise_mps);
+  const Eigen::Vector3d p_T = w.target.state().p_W;
+
+  for (int i = 0; i < n; ++i) {
+    const agents::CameraPose pose = agents::CameraPoseFromState(w.agents[i]);
+    const agents::Intrinsics intr = agents::IntrinsicsAtZoom(c.agent.camera, w.agents[i].zoom);
+    // Pixel noise enters through the noisy record, so the clean record keeps the true centre.
+    w.detection[i] = agents::Detect(pose, intr, p_T, c.agent.camera, c.agent.detection, 0.0, miss, w.rng);
+    w.records[i].clean = agents::MakeRecord(w.agents[i], w.detection[i]);
+    agents::AddRecordNoise(w.records[i].clean, w.records[i].noisy, noise, s_noise, w.rng);
+  }
+
+  const bool first = (w.step == 0);
+  for (int src = 0; src < n; ++src) {
+    for (int dst = 0; dst < n; ++dst) {
+      Stream& s = w.links[src * n + dst];
+      if (first) s.Offer(-kPreRollS, w.records[src], -kPreRollS);
+      s.Offer(w.t, w.records[src]);
+      s.Advance(w.t);
+    }
+    Stream& s = w.to_estimator[src];
+    if (first) s.Offer(-kPreRollS, w.records[src], -kPreRollS);
+    s.Offer(w.t, w.records[src]);
+    s.Advance(w.t);
+  }
+
+  const bool privileged = c.reward.path == agents::RewardPath::kPrivileged;
+  for (int i = 0; i < n; ++i) {
+    agents::AgentView& v = w.view[i];
+    agents::AgentView& cv = w.clean_view[i];
+    v.self = cv.self = i;
+    v.num_agents = cv.num_agents = n;
+    const Stream& ego = w.links[i * n + i];
+    v.ego = {ego.held().noisy, ego.has_data(), ego.Aoi(w.t)};
+    cv.ego = {ego.held().clean, ego.has_data(), ego.Aoi(w.t)};
+    for (int m = 0; m < n - 1; ++m) {
+      const Stream& s = w.links[agents::MateId(i, m) * n + i];
+      v.mates[m] = {s.held().noisy, s.has_data(), s.Aoi(w.t)};
+      cv.mates[m] = {s.held().clean, s.has_data(), s.Aoi(w.t)};
+    }
+    v.prev_action = cv.prev_action = w.prev_action[i];
+    agents::TriangulateView(v, c.agent.camera, c.estimator, c.estimator.covariance_model);
+    if (privileged)
+      agents::TriangulateView(cv, c.agent.camera, c.estimator, c.estimator.covariance_model);
+  }
+
+  std::array<estimator::CameraObservation, kMaxAgents> cams;
+  int k = 0;
+  for (int src = 0; src < n; ++src) {
+    const Stream& s = w.to_estimator[src];
+    if (s.has_data() && agents::HasDetection(s.held().noisy))
+      cams[k++] = agents::CameraObservationFromRecord(s.held().noisy, c.agent.camera);
+  }
+  w.estimator_detections = k;
+  w.estimate = estimator::Triangulate(std::span<const estimator::CameraObservation>(cams.data(), k),
+                                      c.estimator, estimator::CovarianceModel::kMultiSource);
+}
+
+void VectorEnv::Step(const float* actions, const StepOutput& out) {
+  const std::size_t c = static_cast<std::size_t>(config_.num_agents);
+  auto body = [&](int b, int e) {
+    for (int w = b; w < e; ++w) {
+      StepWorld(*worlds_[w], actions + w * c * kActionDim, out.obs + w * c * obs_dim_,
+                out.state + w * c * state_dim_, out.reward + w * c, out.terminated + w,
+                out.truncated + w, out.final_state ? out.final_state + w * c * state_dim_ : nullptr,
+                out.episode ? out.episode + w : nullptr);
+    }
+  };
+  pool_.ParallelFor(num_envs_, body);
+}
+
+void VectorEnv::StepWorld(World& w, const float* actions, float* obs, float* state, float* reward,
+                          std::uint8_t* terminated, std::uint8_t* truncated, float* final_state,
+                          EpisodeInfo* episode) {
+  const EnvConfig& c = config_;
+  const int n = c.num_agents;
+  const double dt = c.dt_s;
+
+  std::array<agents::Action, kMaxAgents> act{};
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < kActionDim; ++k) act[i][k] = actions[i * kActionDim + k];
+    agents::SanitizeAction(act[i]);  // non-finite components become 0
+    agents::Step(w.agents[i], act[i], w.dynamics[i], dt);
+  }
+  w.target.Step(dt);
+  w.t += dt;
+  ++w.step;
+  Perceive(w);
+
+  // Safety: pairwise distances on the true positions.
+  std::array<int, kMaxAgents> close{};
+  int collisions = 0;
+  bool crash = false;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double d = (w.agents[i].p_W - w.agents[j].p_W).norm();
+      if (d < c.reward.d_min_m) {
+        ++close[i];
+        ++close[j];
+        ++collisions;
+      }
+      crash = crash || d < c.termination.crash_distance_m;
+    }
+
+  bool out_of_bounds = false, lost = false;
+  double dist_sum = 0.0;
+  const Eigen::Vector3d p_T = w.target.state().p_W;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = w.agents[i].p_W;
+    out_of_bounds = out_of_bounds || p.z() < c.termination.min_altitude_m ||
+                    p.z() > c.termination.max_altitude_m ||
+                    std::abs(p.x()) > c.termination.arena_half_size_m ||
+                    std::abs(p.y()) > c.termination.arena_half_size_m;
+    w.lost_s[i] = w.detection[i].valid ? 0.0 : w.lost_s[i] + dt;
+    lost = lost || w.lost_s[i] > c.termination.target_lost_s;
+    dist_sum += (p - p_T).norm();
+  }
+  const bool failed = crash || out_of_bounds || lost;
+  const bool time_up = w.step >= c.EpisodeSteps();
+
+  const double tri_weight = Level(w.levels, CurriculumDim::kTriangulationReward);
+  const bool privileged = c.reward.path == agents::RewardPath::kPrivileged;
+  double reward_mean = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const agents::AgentView& rv = privileged ? w.clean_view[i] : w.view[i];
+    double r = agents::ComputeReward(rv, close[i], act[i], w.prev_action[i], c.reward,
+                                     c.agent.camera, dt, tri_weight)
+                   .total();
+    if (failed) r -= c.reward.terminal_penalty;
+    reward[i] = F(r);
+    reward_mean += r / n;
+    w.prev_action[i] = act[i];
+    w.view[i].prev_action = w.clean_view[i].prev_action = act[i];
+  }
+  w.episode_return += reward_mean;
+
+  StepMetrics& m = w.last_step;
+  m.step = w.step;
+  m.tri_valid = w.estimate.valid;
+  m.visible = w.estimator_detections >= 2;
+  m.error_m = w.estimate.valid ? (w.estimate.p_WT - p_T).norm() : 0.0;
+  m.sqrt_trace_m = w.estimate.valid ? w.estimate.sqrt_trace : 0.0;
+  m.collisions = collisions;
+  m.mean_target_distance_m = dist_sum / n;
+  m.end = crash ? EndReason::kCrash
+                : out_of_bounds ? EndReason::kOutOfBounds
+                : lost ? EndReason::kTargetLost
+                : time_up ? EndReason::kTruncated : EndReason::kNone;
+  w.accumulator.Add(m.tri_valid, m.visible, m.error_m, collisions);
+
+  *terminated = failed ? 1 : 0;
+  *truncated = (!failed && time_up) ? 1 : 0;
+  if (episode) episode->ended = false;
+  if (failed || time_up) {
+    if (final_state) WriteState(w, final_state);
+    w.last_episode = w.accumulator.EndEpisode();
+    if (episode) {
+      episode->ended = true;
+      episode->episode_return = F(w.episode_return);
+      episode->length = w.step;
+      episode->valid_triangulation_rate = F(w.last_episode.tri_valid_pct / 100.0);
+    }
+    ResetWorld(w);
+    WriteObservations(w, obs, true);
+  } else {
+    WriteObservations(w, obs, false);
+  }
+  WriteState(w, state);
+}
+
+void VectorEnv::WriteObservations(World& w, float* obs, bool reset_stack) {
+  const int n = config_.num_agents;
+  for (int i = 0; i < n; ++i) {
+    agents::EncodeFrame(w.view[i], config_.agent, config_.observation, config_.reward,
+                        w.frame.data());
+    if (reset_stack) w.stacks[i].Reset(w.frame.data());
+    else w.stacks[i].Push(w.frame.data());
+    w.stacks[i].Write(obs + static_cast<std::size_t>(i) * obs_dim_);
+  }
+}
+
+void VectorEnv::WriteState(const World& w, float* state) const {
+  const EnvConfig& c = config_;
+  const int n = c.num_agents;
+  const double L = c.observation.position_scale_m;
+  const agents::DynamicsConfig& d = c.agent.dynamics;
+  const double zspan = std::max(c.agent.zoom.z_max - 1.0, 1e-9);
+  for (int i = 0; i < n; ++i) {
+    float* o = state + static_cast<std::size_t>(i) * state_dim_;
+    for (int m = 0; m < n; ++m) {
+      const int a = m == 0 ? i : agents::MateId(i, m - 1);
+      const agents::AgentState& s = w.agents[a];
+      for (int k = 0; k < 3; ++k) *o++ = F(s.p_W[k] / L);
+      *o++ = F(s.v_W.x() / d.vel_xy_scale);
+      *o++ = F(s.v_W.y() / d.vel_xy_scale);
+      *o++ = F(s.v_W.z() / d.vel_z_scale);
+      const double yaw = YawFromQuat(s.q_WB);
+      *o++ = F(std::cos(yaw));
+      *o++ = F(std::sin(yaw));
+      *o++ = F(s.pan / kPi);
+      *o++ = F(s.tilt / (kPi / 2));
+      *o++ = F((s.zoom - 1.0) / zspan);
+      const agents::Detection& det = w.detection[a];
+      *o++ = det.valid ? 1.0f : 0.0f;
+      *o++ = F(det.valid ? 2.0 * det.u / c.agent.camera.width_px - 1.0 : 0.0);
+      *o++ = F(det.valid ? 2.0 * det.v / c.agent.camera.height_px - 1.0 : 0.0);
+      *o++ = F(det.valid ? std::clamp(std::log(std::max(det.w_px, 1e-3) / c.reward.box_ref_px),
+                                      -3.0, 3.0) / 3.0
+                         : 0.0);
+    }
+    const target::TargetState& t = w.target.state();
+    for (int k = 0; k < 3; ++k) *o++ = F(t.p_W[k] / L);
+    for (int k = 0; k < 3; ++k) *o++ = F(t.v_W[k] / 6.0);
+    const agents::AgentView& v = w.view[i];
+    *o++ = v.tri.valid ? 1.0f : 0.0f;
+    for (int k = 0; k < 3; ++k)
+      *o++ = F(v.tri.valid ? (v.tri.p_WT[k] - w.agents[i].p_W[k]) / L : 0.0);
+    *o++ = F(v.tri.valid ? std::clamp(std::log10(std::max(v.tri.sqrt_trace, 1e-9)), -2.0, 2.0) / 2.0
+                         : 0.0);
+    *o++ = F(static_cast<double>(w.step) / c.EpisodeSteps());
+    for (int m = 0; m < n - 1; ++m)
+      *o++ = F(std::min(v.mates[m].aoi_s / c.observation.aoi_scale_s, c.observation.aoi_clip));
+    DATRI_ASSERT(o - (state + static_cast<std::size_t>(i) * state_dim_) == state_dim_,
+                 "state layout mismatch");
+  }
+}
+
+const agents::AgentView& VectorEnv::View(int e, int i) const { return worlds_[e]->view[i]; }
+const agents::AgentState& VectorEnv::AgentTruth(int e, int i) const { return worlds_[e]->agents[i]; }
+const target::TargetState& VectorEnv::TargetTruth(int e) const { return worlds_[e]->target.state(); }
+const StepMetrics& VectorEnv::LastStep(int e) const { return worlds_[e]->last_step; }
+const estimator::EpisodeMetrics& VectorEnv::LastEpisode(int e) const {
+  return worlds_[e]->last_episode;
+}
+double VectorEnv::Time(int e) const { return worlds_[e]->t; }
+
+}  // namespace datri::trainer

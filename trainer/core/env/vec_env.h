@@ -1,0 +1,100 @@
+// The vectorized Dec-POMDP of the paper's Section III: N independent worlds of C agents and one
+// target, stepped in lock-step (envpool-like) on a pool of threads. Built from the core
+// libraries only: agents/core (dynamics, camera, detection, records, observations, rewards),
+// target/core, channel/core (ego and inter-agent dual-path streams) and estimator/core.
+//
+// One world step:
+//   1. agent dynamics from the actions, target motion, t += dt;
+//   2. each agent's camera detects the true target (FoV, range, box size, missed detections);
+//      its record (state + detection) is made clean and noisy (perception noise x s_noise);
+//   3. every ordered stream j -> i (ego when i == j, inter-agent otherwise) and j -> estimator
+//      carries the (clean, noisy) pair with one delay realisation, sample-and-hold, AoI;
+//   4. each agent triangulates from its own view (ego record + teammates' held records) on the
+//      noisy path (observation) and, for the privileged reward, on the clean path;
+//   5. rewards on the configured path, collisions, terminations (crash, bounds, target lost),
+//      truncation at the episode length; metrics from the estimator's view;
+//   6. observations (eq. 6, optional AoI, optional frame stacking) and the critic's global state.
+// Finished worlds reset automatically (see env_interface.h). Per-world seed = seed + index, so
+// results do not depend on the number of threads. Step neither allocates, throws nor logs.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "agents/core/observation.h"
+#include "estimator/core/metrics.h"
+#include "target/core/target_motion.h"
+#include "trainer/core/env/curriculum.h"
+#include "trainer/core/env/env_config.h"
+#include "trainer/core/env/world_pool.h"
+#include "trainer/core/env_interface.h"
+
+namespace datri::trainer {
+
+enum class EndReason : std::uint8_t { kNone, kTruncated, kCrash, kOutOfBounds, kTargetLost };
+const char* ToString(EndReason r);
+
+// Per world, the step just taken (estimator's view; for datri-eval and traces).
+struct StepMetrics {
+  int step = 0;                     // steps since the episode start, after this step
+  bool tri_valid = false;           // the estimator's triangulation is valid
+  bool visible = false;             // >= 2 valid detections held by the estimator
+  double error_m = 0.0;             // |p_est - p_WT| when tri_valid
+  double sqrt_trace_m = 0.0;        // sqrt(tr Sigma_X), multi-source, when tri_valid
+  int collisions = 0;               // agent pairs closer than d_min this step
+  double mean_target_distance_m = 0.0;  // mean agent-target distance
+  EndReason end = EndReason::kNone;     // why the episode ended at this step (kNone: it goes on)
+};
+
+class VectorEnv final : public VecEnv {
+ public:
+  // threads <= 0: one per core. Throws ConfigError for an invalid configuration.
+  VectorEnv(const EnvConfig& config, int num_envs, int threads = 0);
+  ~VectorEnv() override;
+
+  EnvSpec Spec() const override;
+  void Reset(std::uint64_t seed, float* obs, float* state) override;
+  void Step(const float* actions, const StepOutput& out) override;
+
+  // Curriculum: levels follow the global step counter (applied at each world's next episode).
+  void SetGlobalStep(std::int64_t global_step) override;
+  const CurriculumLevels& levels() const { return levels_; }
+
+  const EnvConfig& config() const { return config_; }
+  int num_envs() const { return num_envs_; }
+  int num_agents() const { return config_.num_agents; }
+  int obs_dim() const { return obs_dim_; }
+  int state_dim() const { return state_dim_; }
+  int threads() const { return pool_.threads(); }
+
+  // Inspection (valid between calls): what agent i of world e observes (noisy path), the truth,
+  // the step's metrics and, in the step an episode ended, its metrics.
+  const agents::AgentView& View(int e, int i) const;
+  const agents::AgentState& AgentTruth(int e, int i) const;
+  const target::TargetState& TargetTruth(int e) const;
+  const StepMetrics& LastStep(int e) const;
+  const estimator::EpisodeMetrics& LastEpisode(int e) const;
+  double Time(int e) const;
+
+ private:
+  struct World;
+  void ResetWorld(World& w);
+  void StepWorld(World& w, const float* actions, float* obs, float* state, float* reward,
+                 std::uint8_t* terminated, std::uint8_t* truncated, float* final_state,
+                 EpisodeInfo* episode);
+  void Perceive(World& w);
+  void WriteObservations(World& w, float* obs, bool reset_stack);
+  void WriteState(const World& w, float* state) const;
+
+  EnvConfig config_;
+  int num_envs_;
+  int obs_dim_, frame_dim_, state_dim_;
+  std::vector<agents::ObsBlock> layout_;
+  CurriculumLevels levels_{};
+  std::vector<std::unique_ptr<World>> worlds_;
+  WorldPool pool_;
+};
+
+}  // namespace datri::trainer
