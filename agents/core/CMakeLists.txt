@@ -13,3 +13,10 @@ add_library(datri_agents_core
   detection.cc)
 datri_target_defaults(datri_agents_core)
 target_link_libraries(datri_agents_core PUBLIC datri_base Eigen3::Eigen yaml-cpp)
+
+# datri_agents_policy: the policy file reader and the Eigen-only actor inference (GRU / MLP)
+# that deployed agents run; the trainer writes the same file format.
+add_library(datri_agents_policy policy_file.cc policy.cc)
+datri_target_defaults(datri_agents_policy)
+target_link_libraries(datri_agents_policy PUBLIC datri_base Eigen3::Eigen
+                      PRIVATE nlohmann_json::nlohmann_json)
