@@ -271,6 +271,24 @@ TEST(BusOptions, ParseBackendNames) {
   }
 }
 
+TEST(BusOptions, BackendNotBuiltIsAClearError) {
+  for (Backend b : {Backend::kFastDds, Backend::kCycloneDds}) {
+    if (BackendAvailable(b)) continue;
+    BusOptions o;
+    o.backend = b;
+    try {
+      MakeBus(o);
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("was not built"), std::string::npos) << e.what();
+    }
+  }
+  BusOptions o;
+  o.backend = Backend::kInproc;
+  o.domain_id = 233;
+  EXPECT_THROW(MakeBus(o), std::runtime_error);
+}
+
 TEST(BusOptions, EnvironmentOverrides) {
   setenv("DATRI_DDS", "cyclonedds", 1);
   setenv("DATRI_DDS_DOMAIN", "17", 1);
