@@ -44,6 +44,8 @@ std::string BuiltinConfig(const BusOptions& options) {
     xml += "<Interfaces><NetworkInterface address=\"" + EscapeXml(options.interface) +
            "\"/></Interfaces>";
   }
+  // Loopback has no multicast on Linux: say so instead of letting Cyclone discover it.
+  if (IsLoopbackAddress(options.interface)) xml += "<AllowMulticast>false</AllowMulticast>";
   xml += "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
          "<MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>";
   const std::vector<std::string> peers = EffectivePeers(options);
