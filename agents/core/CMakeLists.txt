@@ -20,3 +20,10 @@ add_library(datri_agents_policy policy_file.cc policy.cc)
 datri_target_defaults(datri_agents_policy)
 target_link_libraries(datri_agents_policy PUBLIC datri_base Eigen3::Eigen
                       PRIVATE nlohmann_json::nlohmann_json)
+
+# datri_agents_task: what an agent knows and optimises, shared by the vectorized simulator and
+# the datri-agent process: the shared record, observations (eq. 6), rewards (eqs. 15-18) and the
+# scripted baseline controller.
+add_library(datri_agents_task record.cc task_config.cc observation.cc reward.cc scripted_policy.cc)
+datri_target_defaults(datri_agents_task)
+target_link_libraries(datri_agents_task PUBLIC datri_agents_core datri_estimator_core)

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "agents/core/base/assert.h"
+#include "agents/core/base/config_error.h"
 #include "agents/core/base/rng.h"
 #include "agents/core/camera.h"
 #include "agents/core/detection.h"
@@ -19,6 +20,10 @@
 namespace datri::trainer {
 
 namespace {
+
+using agents::DegToRad;
+using agents::QuatFromYaw;
+using agents::YawFromQuat;
 
 constexpr double kPi = std::numbers::pi;
 constexpr int kMaxAgents = agents::kMaxAgents;

@@ -1,0 +1,159 @@
+#include "agents/core/observation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "agents/core/base/assert.h"
+
+namespace datri::agents {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kEgoDim = 12;
+constexpr int kDetDim = 4;
+constexpr int kMateBaseDim = 15;
+constexpr int kTriDim = 5;
+
+float F(double x) { return static_cast<float>(x); }
+
+double ZoomNorm(double zoom, const AgentConfig& agent) {
+  const double span = agent.zoom.z_max - 1.0;
+  return span > 0.0 ? (zoom - 1.0) / span : 0.0;
+}
+
+// valid, u_norm, v_norm, box_rel of a record's detection.
+float* WriteDetection(const AgentRecord& r, const AgentConfig& agent, const RewardConfig& reward,
+                      float* out) {
+  if (!HasDetection(r)) {
+    out[0] = out[1] = out[2] = out[3] = 0.0f;
+    return out + kDetDim;
+  }
+  const double w = agent.camera.width_px, h = agent.camera.height_px;
+  const double box_rel =
+      std::clamp(std::log(std::max(r.box_px, 1e-3) / reward.box_ref_px), -3.0, 3.0) / 3.0;
+  out[0] = 1.0f;
+  out[1] = F(std::clamp(2.0 * r.u / w - 1.0, -1.0, 1.0));
+  out[2] = F(std::clamp(2.0 * r.v / h - 1.0, -1.0, 1.0));
+  out[3] = F(box_rel);
+  return out + kDetDim;
+}
+
+}  // namespace
+
+void TriangulateView(AgentView& view, const CameraConfig& camera,
+                     const estimator::EstimatorConfig& estimator,
+                     estimator::CovarianceModel model) {
+  std::array<estimator::CameraObservation, kMaxAgents> cams;
+  int n = 0;
+  if (view.ego.has_data && HasDetection(view.ego.record))
+    cams[n++] = CameraObservationFromRecord(view.ego.record, camera);
+  for (int m = 0; m < view.num_agents - 1; ++m) {
+    const HeldRecord& h = view.mates[m];
+    if (h.has_data && HasDetection(h.record)) cams[n++] = CameraObservationFromRecord(h.record, camera);
+  }
+  view.tri_rays = n;
+  view.tri = estimator::Triangulate(std::span<const estimator::CameraObservation>(cams.data(), n),
+                                    estimator, model);
+}
+
+std::vector<ObsBlock> FrameLayout(int num_agents, const ObservationConfig& config) {
+  std::vector<ObsBlock> blocks;
+  blocks.push_back({"ego_state", kEgoDim});
+  blocks.push_back({"ego_detection", kDetDim});
+  for (int m = 0; m < num_agents - 1; ++m)
+    blocks.push_back({"mate" + std::to_string(m), kMateBaseDim + (config.use_aoi ? 1 : 0)});
+  blocks.push_back({"triangulation", kTriDim});
+  blocks.push_back({"prev_action", static_cast<int>(kActionDim)});
+  return blocks;
+}
+
+int FrameDim(int num_agents, const ObservationConfig& config) {
+  return kEgoDim + kDetDim + (num_agents - 1) * (kMateBaseDim + (config.use_aoi ? 1 : 0)) +
+         kTriDim + static_cast<int>(kActionDim);
+}
+
+int ObservationDim(int num_agents, const ObservationConfig& config) {
+  return FrameDim(num_agents, config) * config.stack_k;
+}
+
+void EncodeFrame(const AgentView& view, const AgentConfig& agent, const ObservationConfig& config,
+                 const RewardConfig& reward, float* out) {
+  const double L = config.position_scale_m;
+  const DynamicsConfig& d = agent.dynamics;
+  const AgentRecord& e = view.ego.record;
+  float* o = out;
+  for (int k = 0; k < 3; ++k) *o++ = F(e.p_W[k] / L);
+  *o++ = F(e.v_W[0] / d.vel_xy_scale);
+  *o++ = F(e.v_W[1] / d.vel_xy_scale);
+  *o++ = F(e.v_W[2] / d.vel_z_scale);
+  *o++ = F(std::cos(e.yaw));
+  *o++ = F(std::sin(e.yaw));
+  *o++ = F(e.yaw_rate / d.yaw_rate_scale);
+  *o++ = F(e.pan / kPi);
+  *o++ = F(e.tilt / (kPi / 2));
+  *o++ = F(ZoomNorm(e.zoom, agent));
+  o = WriteDetection(e, agent, reward, o);
+  for (int m = 0; m < view.num_agents - 1; ++m) {
+    const HeldRecord& h = view.mates[m];
+    const AgentRecord& r = h.record;
+    if (h.has_data) {
+      for (int k = 0; k < 3; ++k) *o++ = F((r.p_W[k] - e.p_W[k]) / L);
+      *o++ = F(r.v_W[0] / d.vel_xy_scale);
+      *o++ = F(r.v_W[1] / d.vel_xy_scale);
+      *o++ = F(r.v_W[2] / d.vel_z_scale);
+      *o++ = F(std::cos(r.yaw));
+      *o++ = F(std::sin(r.yaw));
+      *o++ = F(r.pan / kPi);
+      *o++ = F(r.tilt / (kPi / 2));
+      *o++ = F(ZoomNorm(r.zoom, agent));
+      o = WriteDetection(r, agent, reward, o);
+    } else {
+      for (int k = 0; k < kMateBaseDim; ++k) *o++ = 0.0f;
+    }
+    if (config.use_aoi) *o++ = F(std::min(h.aoi_s / config.aoi_scale_s, config.aoi_clip));
+  }
+  if (view.tri.valid) {
+    *o++ = 1.0f;
+    for (int k = 0; k < 3; ++k) *o++ = F((view.tri.p_WT[k] - e.p_W[k]) / L);
+    *o++ = F(std::clamp(std::log10(std::max(view.tri.sqrt_trace, 1e-9)), -2.0, 2.0) / 2.0);
+  } else {
+    for (int k = 0; k < kTriDim; ++k) *o++ = 0.0f;
+  }
+  for (std::size_t k = 0; k < kActionDim; ++k) *o++ = F(view.prev_action[k]);
+  DATRI_ASSERT(o - out == FrameDim(view.num_agents, config), "observation layout mismatch");
+}
+
+FrameStack::FrameStack(int frame_dim, int stack_k, int stack_skip)
+    : frame_dim_(frame_dim),
+      k_(stack_k),
+      skip_(stack_skip),
+      capacity_((stack_k - 1) * stack_skip + 1),
+      frames_(static_cast<std::size_t>(capacity_) * frame_dim, 0.0f) {
+  DATRI_ASSERT(frame_dim > 0 && stack_k >= 1 && stack_skip >= 1, "bad frame stack shape");
+}
+
+void FrameStack::Reset(const float* first) {
+  for (int s = 0; s < capacity_; ++s)
+    std::memcpy(&frames_[static_cast<std::size_t>(s) * frame_dim_], first,
+                sizeof(float) * frame_dim_);
+  head_ = 0;
+}
+
+void FrameStack::Push(const float* frame) {
+  head_ = (head_ + 1) % capacity_;
+  std::memcpy(&frames_[static_cast<std::size_t>(head_) * frame_dim_], frame,
+              sizeof(float) * frame_dim_);
+}
+
+void FrameStack::Write(float* out) const {
+  for (int f = 0; f < k_; ++f) {
+    const int slot = ((head_ - f * skip_) % capacity_ + capacity_) % capacity_;
+    std::memcpy(out + static_cast<std::size_t>(f) * frame_dim_,
+                &frames_[static_cast<std::size_t>(slot) * frame_dim_], sizeof(float) * frame_dim_);
+  }
+}
+
+}  // namespace datri::agents

@@ -1,0 +1,34 @@
+#include "agents/core/reward.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace datri::agents {
+
+RewardTerms ComputeReward(const AgentView& view, int close_teammates, const Action& action,
+                          const Action& prev_action, const RewardConfig& c,
+                          const CameraConfig& camera, double dt, double tri_weight) {
+  RewardTerms r;
+  if (view.tri.valid)
+    r.tri = tri_weight * c.s_tri / std::max(view.tri.sqrt_trace, c.tri_floor_m);
+  const AgentRecord& e = view.ego.record;
+  if (view.ego.has_data && HasDetection(e)) {
+    const double cu = 2.0 * e.u / camera.width_px - 1.0;
+    const double cv = 2.0 * e.v / camera.height_px - 1.0;
+    const double a = e.box_px * e.box_px;
+    const double a_ref = c.box_ref_px * c.box_ref_px;
+    r.img = c.s_ctr * std::exp(-c.lambda_ctr * std::hypot(cu, cv)) +
+            c.s_sz * std::exp(-c.lambda_sz * std::abs(a - a_ref) / a_ref);
+  }
+  r.coll = -c.s_coll * dt * close_teammates;
+  double mag = 0.0, jerk = 0.0;
+  for (std::size_t k = 0; k < kActionDim; ++k) {
+    mag += action[k] * action[k];
+    const double d = action[k] - prev_action[k];
+    jerk += d * d;
+  }
+  r.act = -(c.w_action * mag + c.w_jerk * jerk) / kActionDim;
+  return r;
+}
+
+}  // namespace datri::agents

@@ -1,0 +1,91 @@
+#include "agents/core/scripted_policy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "agents/core/camera.h"
+#include "agents/core/frames.h"
+
+namespace datri::agents {
+
+namespace {
+
+double Clip1(double x) { return std::clamp(x, -1.0, 1.0); }
+
+// Horizontal velocity that moves the agent to the standoff ring and spreads the bearings.
+Eigen::Vector2d FormationVelocity(const AgentView& view, const Eigen::Vector3d& p_est,
+                                  const ScriptedConfig& c) {
+  const AgentRecord& e = view.ego.record;
+  const Eigen::Vector2d rel(e.p_W[0] - p_est.x(), e.p_W[1] - p_est.y());
+  const double r = std::max(rel.norm(), 1e-3);
+  const Eigen::Vector2d radial = rel / r;
+  const Eigen::Vector2d tangent(-radial.y(), radial.x());  // counter-clockwise
+  Eigen::Vector2d v = c.radial_gain * (c.standoff_m - r) * radial;
+  const double gap = std::numbers::pi / view.num_agents;
+  const double phi_i = std::atan2(rel.y(), rel.x());
+  for (int m = 0; m < view.num_agents - 1; ++m) {
+    const HeldRecord& h = view.mates[m];
+    if (!h.has_data) continue;
+    const double phi_j = std::atan2(h.record.p_W[1] - p_est.y(), h.record.p_W[0] - p_est.x());
+    const double delta = WrapAngle(phi_i - phi_j);
+    double push = std::clamp((gap - std::abs(delta)) / gap, -1.0, 1.0);
+    if (view.num_agents > 2 && push < 0.0) push = 0.0;  // only two agents are pulled together
+    v += c.tangential_speed * push * (delta >= 0.0 ? 1.0 : -1.0) * tangent;
+  }
+  return v;
+}
+
+}  // namespace
+
+Action ScriptedAction(const AgentView& view, const AgentConfig& agent, const RewardConfig& reward,
+                      const ScriptedConfig& c) {
+  Action a{};
+  const AgentRecord& e = view.ego.record;
+  const DynamicsConfig& d = agent.dynamics;
+  const Intrinsics k = IntrinsicsAtZoom(agent.camera, e.zoom);
+
+  // Gimbal and zoom: centre the box, keep its size near the reference.
+  double yaw_rate = c.yaw_gain * e.pan;
+  double pan_rate, tilt_rate, zoom_rate;
+  if (view.ego.has_data && HasDetection(e)) {
+    const double ex = std::atan2(e.u - k.cx, k.fx);  // positive: target right of centre
+    const double ey = std::atan2(e.v - k.cy, k.fy);  // positive: target below centre
+    pan_rate = -c.gimbal_gain * ex - yaw_rate;       // pan left is positive; yaw feed-forward
+    tilt_rate = -c.gimbal_gain * ey;
+    zoom_rate = c.zoom_gain * std::log(reward.box_ref_px / std::max(e.box_px, 1e-3));
+  } else {
+    pan_rate = c.search_pan_rate - yaw_rate;
+    tilt_rate = -c.gimbal_gain * e.tilt * 0.2;  // drift back toward the horizon
+    zoom_rate = -d.zoom_rate_scale;             // widen the field of view
+    yaw_rate = 0.0;
+  }
+  a[kActYawRate] = Clip1(yaw_rate / d.yaw_rate_scale);
+  a[kActPanRate] = Clip1(pan_rate / d.pan_rate_scale);
+  a[kActTiltRate] = Clip1(tilt_rate / d.tilt_rate_scale);
+  a[kActZoomRate] = Clip1(zoom_rate / d.zoom_rate_scale);
+
+  // Body: standoff and bearing spread around the estimate; hold position without one.
+  Eigen::Vector3d v_cmd = Eigen::Vector3d::Zero();
+  if (view.tri.valid) {
+    const Eigen::Vector2d vh = FormationVelocity(view, view.tri.p_WT, c);
+    const double z_goal = std::max(view.tri.p_WT.z() + c.altitude_offset_m, c.min_altitude_m);
+    v_cmd = Eigen::Vector3d(vh.x(), vh.y(), 0.5 * (z_goal - e.p_W[2]));
+  }
+  for (int m = 0; m < view.num_agents - 1; ++m) {
+    const HeldRecord& h = view.mates[m];
+    if (!h.has_data) continue;
+    const Eigen::Vector3d away(e.p_W[0] - h.record.p_W[0], e.p_W[1] - h.record.p_W[1],
+                               e.p_W[2] - h.record.p_W[2]);
+    const double dist = away.norm();
+    if (dist < c.separation_m && dist > 1e-6)
+      v_cmd += (c.separation_m - dist) / c.separation_m * d.vel_xy_scale * away / dist;
+  }
+  if (e.p_W[2] < c.min_altitude_m) v_cmd.z() = std::max(v_cmd.z(), 1.0);
+  a[kActVx] = Clip1(v_cmd.x() / d.vel_xy_scale);
+  a[kActVy] = Clip1(v_cmd.y() / d.vel_xy_scale);
+  a[kActVz] = Clip1(v_cmd.z() / d.vel_z_scale);
+  return a;
+}
+
+}  // namespace datri::agents

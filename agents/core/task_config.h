@@ -1,0 +1,49 @@
+// Task-level configuration an agent needs: observation switches (eq. 6, the AoI and stacking
+// ablations) and the reward weights of eqs. 15-18. The vectorized simulator and the agent
+// process use the same structs, so a policy sees the same observations in both.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <yaml-cpp/yaml.h>
+
+namespace datri::agents {
+
+struct ObservationConfig {
+  bool use_aoi = true;         // include each teammate's AoI (false: the "No AoI" ablation)
+  int stack_k = 1;             // frames stacked into one observation, [1, 8]; 1 = no stacking
+  int stack_skip = 10;         // steps between stacked frames, [1, 60]
+  double aoi_scale_s = 0.5;    // AoI is observed as AoI / aoi_scale_s, clipped at aoi_clip; s, > 0
+  double aoi_clip = 10.0;      // upper clip of the normalised AoI, > 0
+  double position_scale_m = 100.0;  // positions are observed divided by this, m, > 0
+};
+
+enum class RewardPath { kPerception, kPrivileged };
+RewardPath ParseRewardPath(std::string_view s, std::string_view field);
+std::string_view ToString(RewardPath p);
+
+struct RewardConfig {
+  // perception: r_tri and r_img from the noisy delayed records the agent observes;
+  // privileged: from the clean delayed records (same delays, no noise). Observations never change.
+  RewardPath path = RewardPath::kPerception;
+  double s_tri = 0.5;          // r_tri = s_tri / sqrt(tr Sigma_X), m, >= 0
+  double tri_floor_m = 0.25;   // sqrt(tr Sigma) is floored here so r_tri <= s_tri / floor, m, > 0
+  double s_ctr = 0.2;          // centring weight, >= 0
+  double lambda_ctr = 2.0;     // centring decay per normalised image unit, > 0
+  double s_sz = 0.1;           // box-size weight, >= 0
+  double lambda_sz = 1.0;      // size decay per relative area error |A - A_ref| / A_ref, > 0
+  double box_ref_px = 24.0;    // reference box side, A_ref = box_ref_px^2 / image area; px, > 0
+  double s_coll = 10.0;        // collision penalty weight of eq. 17 (per second in collision), >= 0
+  double d_min_m = 5.0;        // collision distance of eq. 17, m, > 0
+  double w_action = 0.01;      // action magnitude penalty weight (on mean a^2), >= 0
+  double w_jerk = 0.02;        // jerk penalty weight (on mean (a - a_prev)^2), >= 0
+  double terminal_penalty = 5.0;  // reward -terminal_penalty on a terminal failure, >= 0
+};
+
+void Validate(const ObservationConfig& c);
+void Validate(const RewardConfig& c);
+ObservationConfig LoadObservationConfig(const YAML::Node& node, std::string_view path);
+RewardConfig LoadRewardConfig(const YAML::Node& node, std::string_view path);
+
+}  // namespace datri::agents
