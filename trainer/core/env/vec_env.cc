@@ -16,13 +16,12 @@
 #include "channel/core/delay_stream.h"
 #include "channel/core/dual_path.h"
 #include "estimator/core/triangulation.h"
+#include "trainer/core/env/spawn.h"
 
 namespace datri::trainer {
 
 namespace {
 
-using agents::DegToRad;
-using agents::QuatFromYaw;
 using agents::YawFromQuat;
 
 constexpr double kPi = std::numbers::pi;
@@ -149,7 +148,7 @@ void VectorEnv::Reset(std::uint64_t seed, float* obs, float* state) {
 void VectorEnv::ResetWorld(World& w) {
   const EnvConfig& c = config_;
   const int n = c.num_agents;
-  w.rng = Rng::Derive(w.seed, w.episode_index);
+  w.rng = EpisodeRng(w.seed, w.episode_index);
   ++w.episode_index;
   w.levels = levels_;
   w.t = 0.0;
@@ -158,38 +157,8 @@ void VectorEnv::ResetWorld(World& w) {
   w.last_step = StepMetrics{};
   auto L = [&](CurriculumDim d) { return Level(w.levels, d); };
 
-  w.target.Reset(w.rng, L(CurriculumDim::kTargetMotion));
-  const Eigen::Vector3d p_T = w.target.state().p_W;
-
-  // Agents on a ring around the target, separated, pointing at it up to the curriculum error.
-  const double max_err = DegToRad(c.spawn.max_pointing_error_deg) * L(CurriculumDim::kInitialPointing);
-  const double range_hi =
-      c.spawn.min_range_m +
-      (c.spawn.max_range_m - c.spawn.min_range_m) * std::max(0.25, L(CurriculumDim::kInitialPointing));
+  SpawnEpisode(c, w.levels, w.rng, w.target, w.agents.data(), w.dynamics.data());
   for (int i = 0; i < n; ++i) {
-    agents::AgentState& s = w.agents[i];
-    Eigen::Vector3d p;
-    for (int attempt = 0; attempt < 32; ++attempt) {
-      const double bearing = w.rng.Uniform(-kPi, kPi);
-      const double range = w.rng.Uniform(c.spawn.min_range_m, range_hi);
-      p = Eigen::Vector3d(p_T.x() + range * std::cos(bearing), p_T.y() + range * std::sin(bearing),
-                          w.rng.Uniform(c.spawn.min_altitude_m, c.spawn.max_altitude_m));
-      bool ok = true;
-      for (int j = 0; j < i; ++j)
-        ok = ok && (p - w.agents[j].p_W).norm() >= c.spawn.min_separation_m;
-      if (ok) break;
-    }
-    const Eigen::Vector3d to_T = p_T - p;
-    const double yaw = std::atan2(to_T.y(), to_T.x()) + max_err * w.rng.Uniform(-1.0, 1.0);
-    const double elevation = std::atan2(to_T.z(), to_T.head<2>().norm());
-    s = agents::AgentState{};
-    s.p_W = p;
-    s.q_WB = QuatFromYaw(yaw);
-    s.pan = max_err * w.rng.Uniform(-1.0, 1.0);
-    s.tilt = std::clamp(elevation + max_err * w.rng.Uniform(-1.0, 1.0),
-                        DegToRad(c.agent.gimbal.tilt_min_deg), DegToRad(c.agent.gimbal.tilt_max_deg));
-    s.zoom = 2.0;
-    w.dynamics[i] = agents::SampleDynamicsParams(c.agent, L(CurriculumDim::kDynamicsRandomization), w.rng);
     w.prev_action[i] = agents::Action{};
     w.lost_s[i] = 0.0;
   }

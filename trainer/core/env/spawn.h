@@ -1,0 +1,27 @@
+// Initial conditions of an episode, drawn from one generator: the target's start (and its motion
+// generator's seed), then each agent on a ring around the target (separated, pointing at it up
+// to the curriculum's pointing error), then each agent's randomised dynamics. The vectorized
+// simulator and the distributed processes call this with the same seed and levels, so an
+// episode starts identically in both.
+#pragma once
+
+#include "agents/core/agent_state.h"
+#include "agents/core/base/rng.h"
+#include "agents/core/dynamics.h"
+#include "target/core/target_motion.h"
+#include "trainer/core/env/curriculum.h"
+#include "trainer/core/env/env_config.h"
+
+namespace datri::trainer {
+
+// Writes config.num_agents states and dynamics parameters. Allocation-free.
+void SpawnEpisode(const EnvConfig& config, const CurriculumLevels& levels, Rng& rng,
+                  target::TargetMotion& target, agents::AgentState* agents,
+                  agents::DynamicsParams* dynamics);
+
+// The generator an episode is spawned from (world seed, episode index).
+inline Rng EpisodeRng(std::uint64_t world_seed, std::uint64_t episode_index) {
+  return Rng::Derive(world_seed, episode_index);
+}
+
+}  // namespace datri::trainer
