@@ -444,7 +444,10 @@ struct Trainer::Impl {
         const torch::Tensor logp = LogProb(act.index_select(1, idx), mean, actor->log_std);
         torch::Tensor adv = adv_all.index_select(1, idx);
         if (cfg.normalize_advantages) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
-        const SurrogateOut s = Surrogate(logp, logp_old.index_select(1, idx), adv, cfg.clip_ratio);
+        const torch::Tensor logp_old_mb = logp_old.index_select(1, idx);
+        if (epoch == 0 && m == 0)
+          st.initial_max_abs_log_ratio = (logp - logp_old_mb).abs().max().item<double>();
+        const SurrogateOut s = Surrogate(logp, logp_old_mb, adv, cfg.clip_ratio);
         const torch::Tensor entropy = (0.5 + 0.5 * kLog2Pi + actor->log_std).sum();
         const torch::Tensor actor_loss = s.loss - cfg.entropy_coef * entropy;
         actor_opt->zero_grad();

@@ -36,6 +36,9 @@ struct UpdateStats {
   double approx_kl = 0.0;         // E[(r - 1) - log r]
   double clip_fraction = 0.0;     // fraction of samples with |r - 1| > clip_ratio
   double actor_lr = 0.0;          // learning rate used in this update
+  // max |logp_train - logp_rollout| in the first minibatch, before any gradient step: 0 up to
+  // rounding when the chunked BPTT (stored hidden states, resets) reproduces the rollout.
+  double initial_max_abs_log_ratio = 0.0;
   double fps = 0.0;               // env steps per second (rollout + optimisation)
   double seconds = 0.0;           // wall time of the update
   double rollout_seconds = 0.0;   // of which collecting the rollout (env + actor + critic)

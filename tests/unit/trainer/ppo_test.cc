@@ -60,5 +60,31 @@ TEST(Ppo, TrainerRejectsBadSetupNamingTheField) {
   }
 }
 
+// Before the first gradient step, the training forward over sequence chunks (stored hidden state
+// at each chunk start, resets at episode starts inside chunks) must give the log-probabilities
+// the rollout recorded step by step. Episodes of 13 steps in 16-step chunks put resets mid-chunk.
+TEST(Ppo, ChunkedBpttReproducesRolloutLogProbs) {
+  for (const char* arch : {"gru", "mlp"}) {
+    ToyEnvConfig ec;
+    ec.num_envs = 3;
+    ec.episode_steps = 13;
+    ec.partial_observability = true;
+    ToyPointMassEnv env(ec);
+    TrainConfig c;
+    c.architecture = arch;
+    c.num_threads = 1;
+    c.rollout_length = 32;
+    c.sequence_length = 16;
+    c.num_epochs = 1;
+    c.num_minibatches = 1;
+    Trainer t(c, env);
+    for (int u = 0; u < 3; ++u) {  // later updates start mid-episode with carried hidden states
+      const UpdateStats s = t.RunUpdate();
+      EXPECT_LT(s.initial_max_abs_log_ratio, 1e-5) << arch << " update " << u;
+      EXPECT_GT(s.episodes, 0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace datri::trainer
