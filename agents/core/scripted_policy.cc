@@ -6,6 +6,7 @@
 
 #include "agents/core/camera.h"
 #include "agents/core/frames.h"
+#include "agents/core/record.h"
 
 namespace datri::agents {
 
@@ -36,6 +37,33 @@ Eigen::Vector2d FormationVelocity(const AgentView& view, const Eigen::Vector3d& 
   return v;
 }
 
+// Monocular estimate from one record: along its detection ray, at the range the box implies
+// (range = f * diameter / box side).
+bool MonocularEstimate(const HeldRecord& h, const AgentConfig& agent, Eigen::Vector3d* p) {
+  if (!h.has_data || !HasDetection(h.record) || h.record.box_px <= 0.0) return false;
+  const estimator::CameraObservation cam = CameraObservationFromRecord(h.record, agent.camera);
+  const double range = cam.fx * agent.detection.target_diameter / h.record.box_px;
+  *p = cam.p_WC + range * estimator::RayDirectionWorld(cam);
+  return true;
+}
+
+// Best target position the agent can form: the triangulation, else the mean of the monocular
+// estimates of its own and its teammates' detections.
+bool TargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p) {
+  if (view.tri.valid) {
+    *p = view.tri.p_WT;
+    return true;
+  }
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), q;
+  int n = 0;
+  if (MonocularEstimate(view.ego, agent, &q)) sum += q, ++n;
+  for (int m = 0; m < view.num_agents - 1; ++m)
+    if (MonocularEstimate(view.mates[m], agent, &q)) sum += q, ++n;
+  if (n == 0) return false;
+  *p = sum / n;
+  return true;
+}
+
 }  // namespace
 
 Action ScriptedAction(const AgentView& view, const AgentConfig& agent, const RewardConfig& reward,
@@ -45,7 +73,10 @@ Action ScriptedAction(const AgentView& view, const AgentConfig& agent, const Rew
   const DynamicsConfig& d = agent.dynamics;
   const Intrinsics k = IntrinsicsAtZoom(agent.camera, e.zoom);
 
-  // Gimbal and zoom: centre the box, keep its size near the reference.
+  // Gimbal and zoom: centre the box, keep its size near the reference; without a detection,
+  // look where the teammates' detections put the target, or sweep.
+  Eigen::Vector3d p_est;
+  const bool has_estimate = TargetEstimate(view, agent, &p_est);
   double yaw_rate = c.yaw_gain * e.pan;
   double pan_rate, tilt_rate, zoom_rate;
   if (view.ego.has_data && HasDetection(e)) {
@@ -54,10 +85,17 @@ Action ScriptedAction(const AgentView& view, const AgentConfig& agent, const Rew
     pan_rate = -c.gimbal_gain * ex - yaw_rate;       // pan left is positive; yaw feed-forward
     tilt_rate = -c.gimbal_gain * ey;
     zoom_rate = c.zoom_gain * std::log(reward.box_ref_px / std::max(e.box_px, 1e-3));
+  } else if (has_estimate) {
+    const Eigen::Vector3d d = p_est - Eigen::Vector3d(e.p_W[0], e.p_W[1], e.p_W[2]);
+    const double azimuth = std::atan2(d.y(), d.x());
+    const double elevation = std::atan2(d.z(), d.head<2>().norm());
+    pan_rate = c.gimbal_gain * WrapAngle(azimuth - (e.yaw + e.pan)) - yaw_rate;
+    tilt_rate = c.gimbal_gain * (elevation - e.tilt);
+    zoom_rate = -0.5 * agent.dynamics.zoom_rate_scale;
   } else {
     pan_rate = c.search_pan_rate - yaw_rate;
     tilt_rate = -c.gimbal_gain * e.tilt * 0.2;  // drift back toward the horizon
-    zoom_rate = -d.zoom_rate_scale;             // widen the field of view
+    zoom_rate = -agent.dynamics.zoom_rate_scale;  // widen the field of view
     yaw_rate = 0.0;
   }
   a[kActYawRate] = Clip1(yaw_rate / d.yaw_rate_scale);
@@ -67,9 +105,9 @@ Action ScriptedAction(const AgentView& view, const AgentConfig& agent, const Rew
 
   // Body: standoff and bearing spread around the estimate; hold position without one.
   Eigen::Vector3d v_cmd = Eigen::Vector3d::Zero();
-  if (view.tri.valid) {
-    const Eigen::Vector2d vh = FormationVelocity(view, view.tri.p_WT, c);
-    const double z_goal = std::max(view.tri.p_WT.z() + c.altitude_offset_m, c.min_altitude_m);
+  if (has_estimate) {
+    const Eigen::Vector2d vh = FormationVelocity(view, p_est, c);
+    const double z_goal = std::max(p_est.z() + c.altitude_offset_m, c.min_altitude_m);
     v_cmd = Eigen::Vector3d(vh.x(), vh.y(), 0.5 * (z_goal - e.p_W[2]));
   }
   for (int m = 0; m < view.num_agents - 1; ++m) {

@@ -33,17 +33,20 @@ void SpawnEpisode(const EnvConfig& c, const CurriculumLevels& levels, Rng& rng,
         separated = separated && (p - agents[j].p_W).norm() >= c.spawn.min_separation_m;
       if (separated) break;
     }
+    // The camera points at the target up to the pointing error (azimuth, and half of it in
+    // elevation); the body heading is arbitrary within the gimbal's pan range.
     const Eigen::Vector3d to_T = p_T - p;
-    const double yaw = std::atan2(to_T.y(), to_T.x()) + max_err * rng.Uniform(-1.0, 1.0);
-    const double elevation = std::atan2(to_T.z(), to_T.head<2>().norm());
+    const double azimuth = std::atan2(to_T.y(), to_T.x()) + max_err * rng.Uniform(-1.0, 1.0);
+    const double elevation = std::atan2(to_T.z(), to_T.head<2>().norm()) +
+                             0.5 * max_err * rng.Uniform(-1.0, 1.0);
+    const double pan = max_err * rng.Uniform(-1.0, 1.0);
     agents::AgentState s;
     s.p_W = p;
-    s.q_WB = agents::QuatFromYaw(yaw);
-    s.pan = max_err * rng.Uniform(-1.0, 1.0);
-    s.tilt = std::clamp(elevation + max_err * rng.Uniform(-1.0, 1.0),
-                        agents::DegToRad(c.agent.gimbal.tilt_min_deg),
+    s.q_WB = agents::QuatFromYaw(agents::WrapAngle(azimuth - pan));
+    s.pan = pan;
+    s.tilt = std::clamp(elevation, agents::DegToRad(c.agent.gimbal.tilt_min_deg),
                         agents::DegToRad(c.agent.gimbal.tilt_max_deg));
-    s.zoom = 2.0;
+    s.zoom = 1.0;
     agents[i] = s;
     dynamics[i] =
         agents::SampleDynamicsParams(c.agent, L(CurriculumDim::kDynamicsRandomization), rng);

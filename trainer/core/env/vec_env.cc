@@ -154,7 +154,6 @@ void VectorEnv::ResetWorld(World& w) {
   w.t = 0.0;
   w.step = 0;
   w.episode_return = 0.0;
-  w.last_step = StepMetrics{};
   auto L = [&](CurriculumDim d) { return Level(w.levels, d); };
 
   SpawnEpisode(c, w.levels, w.rng, w.target, w.agents.data(), w.dynamics.data());

@@ -1,0 +1,185 @@
+// datri-eval: evaluates a policy (the scripted baseline or a policy file) on the vectorized
+// environment at pinned full curriculum difficulty and prints the paper's Table II columns.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "trainer/core/env/env_config.h"
+#include "trainer/core/env/evaluate.h"
+#include "trainer/core/env/vec_env.h"
+#include "trainer/tools/eval_report.h"
+
+namespace {
+
+using namespace datri::trainer;
+
+struct Args {
+  std::string config;
+  std::string policy = "scripted";
+  std::string name;
+  int episodes = 200;
+  int envs = 64;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  double level = 1.0;
+  std::string json_out, markdown_out, sweep, sweep_csv = "sweep.csv", trace_csv;
+  int sweep_points = 11;
+  int trace_episodes = 1;
+  bool quiet = false;
+};
+
+void Progress(int done, int total, bool tty) {
+  static int last = -1;
+  if (!tty || done == last) return;
+  last = done;
+  std::fprintf(stderr, "\r  episodes %d/%d (%.0f%%)", done, total, 100.0 * done / total);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+EvalResult RunOnce(const EnvConfig& cfg, const Args& a, bool tty, const EvalOptions* extra) {
+  VectorEnv env(cfg, std::min(a.envs, a.episodes), a.threads);
+  auto policy = MakeEvalPolicy(a.policy, env);
+  EvalOptions opt = extra ? *extra : EvalOptions{};
+  opt.episodes = a.episodes;
+  opt.seed = a.seed;
+  if (!a.quiet) opt.progress = [tty](int d, int t) { Progress(d, t, tty); };
+  return Evaluate(env, *policy, opt);
+}
+
+void WriteSweep(const EnvConfig& base, const Args& a, bool tty) {
+  std::ofstream csv(a.sweep_csv);
+  if (!csv) throw std::runtime_error("cannot write " + a.sweep_csv);
+  const bool delay = a.sweep == "delay";
+  csv << (delay ? "latency_mean_ms" : "target_speed_mps")
+      << ",N,rmse_m,rmse_std_m,sqrt_trace_m,tri_valid_pct,visibility_pct,convergence_steps,"
+         "collisions_pct,track_loss\n";
+  for (int k = 0; k < a.sweep_points; ++k) {
+    const double frac = a.sweep_points > 1 ? double(k) / (a.sweep_points - 1) : 0.0;
+    EnvConfig cfg = base;
+    double value;
+    if (delay) {
+      // Mean inter-agent latency 0..500 ms; the spread keeps the default's coefficient of
+      // variation (30 ms at 100 ms) in the configured latency model.
+      value = 500.0 * frac;
+      auto& lat = cfg.channel.inter_agent.latency;
+      const double mean_s = std::max(value / 1000.0, 1e-4);
+      lat.mean_s = mean_s;
+      lat.std_s = 0.3 * mean_s;
+      lat.value_s = mean_s;
+    } else {
+      value = 12.0 * frac;
+      cfg.target.speed = value;
+    }
+    Validate(cfg);
+    if (!a.quiet) std::fprintf(stderr, "%s = %.1f\n", delay ? "latency_ms" : "speed_mps", value);
+    const TableRow r = MakeRow(a.policy, RunOnce(cfg, a, tty, nullptr));
+    const auto& m = r.metrics;
+    csv << value << "," << r.n << "," << m.rmse_m.mean << "," << m.rmse_m.std << ","
+        << r.mean_sqrt_trace_m << "," << m.tri_valid_pct.mean << "," << m.visibility_pct.mean
+        << "," << m.convergence_steps.mean << "," << m.collisions_pct.mean << ","
+        << m.track_loss.mean << "\n";
+  }
+  std::printf("wrote %s\n", a.sweep_csv.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"datri-eval: evaluate a policy on the vectorized environment at full difficulty "
+               "and print the paper's Table II columns"};
+  Args a;
+  app.add_option("--config", a.config, "environment YAML (EnvConfig; default: built-in defaults)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--policy", a.policy, "'scripted' or a policy file")->capture_default_str();
+  app.add_option("--name", a.name, "method name in the table (default: the policy)");
+  app.add_option("--episodes,-e", a.episodes, "episodes to evaluate")
+      ->check(CLI::Range(1, 10'000'000))->capture_default_str();
+  app.add_option("--envs", a.envs, "parallel worlds")->check(CLI::Range(1, 65536))
+      ->capture_default_str();
+  app.add_option("--threads", a.threads, "threads (0: all cores)")->capture_default_str();
+  app.add_option("--seed", a.seed, "seed")->capture_default_str();
+  app.add_option("--level", a.level, "pinned curriculum level")->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--json", a.json_out, "write the row as JSON to this file");
+  app.add_option("--markdown", a.markdown_out, "write the Markdown table to this file");
+  app.add_option("--sweep", a.sweep, "robustness envelope: delay (0-500 ms) or speed (0-12 m/s)")
+      ->check(CLI::IsMember({"delay", "speed"}));
+  app.add_option("--sweep-csv", a.sweep_csv, "CSV file of the sweep")->capture_default_str();
+  app.add_option("--sweep-points", a.sweep_points, "points of the sweep")
+      ->check(CLI::Range(2, 101))->capture_default_str();
+  app.add_option("--trace", a.trace_csv, "write per-timestep metrics and trajectories as CSV");
+  app.add_option("--trace-episodes", a.trace_episodes, "episodes of world 0 in the trace")
+      ->capture_default_str();
+  app.add_flag("--quiet,-q", a.quiet, "no progress output");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    EnvConfig cfg = a.config.empty() ? EnvConfig{} : LoadEnvConfigFile(a.config);
+    cfg.curriculum.pinned_level = a.level;
+    Validate(cfg);
+    const bool tty = isatty(fileno(stderr));
+    if (!a.quiet) spdlog::info("datri-eval: {} on {}", a.policy, SummarizeEnvConfig(cfg));
+
+    if (!a.sweep.empty()) {
+      WriteSweep(cfg, a, tty);
+      return 0;
+    }
+
+    std::ofstream trace;
+    EvalOptions extra;
+    if (!a.trace_csv.empty()) {
+      trace.open(a.trace_csv);
+      if (!trace) throw std::runtime_error("cannot write " + a.trace_csv);
+      trace << "world,episode,step,t_s,tri_valid,visible,error_m,sqrt_trace_m,collisions,"
+               "mean_target_distance_m,end,target_x,target_y,target_z";
+      for (int i = 0; i < cfg.num_agents; ++i)
+        trace << ",agent" << i << "_x,agent" << i << "_y,agent" << i << "_z";
+      trace << "\n";
+      extra.trace_episodes = a.trace_episodes;
+      const int c = cfg.num_agents;
+      extra.trace = [&trace, c](const TraceRow& r) {
+        trace << r.world << "," << r.episode << "," << r.step.step << "," << r.t_s << ","
+              << r.step.tri_valid << "," << r.step.visible << "," << r.step.error_m << ","
+              << r.step.sqrt_trace_m << "," << r.step.collisions << ","
+              << r.step.mean_target_distance_m << "," << ToString(r.step.end) << ","
+              << r.p_WT.x() << "," << r.p_WT.y() << "," << r.p_WT.z();
+        for (int i = 0; i < c; ++i)
+          trace << "," << r.p_agents[i].x() << "," << r.p_agents[i].y() << "," << r.p_agents[i].z();
+        trace << "\n";
+      };
+    }
+    const EvalResult res = RunOnce(cfg, a, tty, &extra);
+    const TableRow row = MakeRow(a.name.empty() ? a.policy : a.name, res);
+    const std::string md = MarkdownTable({row});
+    std::printf("%s", md.c_str());
+    std::printf("(%lld world steps in %.1f s, %.0f steps/s)\n", static_cast<long long>(res.steps),
+                res.wall_s, res.steps / std::max(res.wall_s, 1e-9));
+    nlohmann::json j = RowJson(row);
+    j["config"] = SummarizeEnvConfig(cfg);
+    j["seed"] = a.seed;
+    std::map<std::string, int> reasons;
+    for (auto r : res.end_reasons) ++reasons[ToString(r)];
+    j["end_reasons"] = reasons;
+    if (!a.json_out.empty()) {
+      std::ofstream f(a.json_out);
+      if (!f) throw std::runtime_error("cannot write " + a.json_out);
+      f << j.dump(2) << "\n";
+    } else if (!a.quiet) {
+      std::printf("%s\n", j.dump().c_str());
+    }
+    if (!a.markdown_out.empty()) {
+      std::ofstream f(a.markdown_out);
+      if (!f) throw std::runtime_error("cannot write " + a.markdown_out);
+      f << md;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "datri-eval: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,60 @@
+#include "trainer/tools/eval_report.h"
+
+#include <cstdio>
+#include <numeric>
+
+namespace datri::trainer {
+
+TableRow MakeRow(const std::string& method, const EvalResult& r) {
+  TableRow row;
+  row.method = method;
+  row.metrics = r.episodes.Summarize();
+  row.n = row.metrics.episodes;
+  row.mean_sqrt_trace_m = estimator::ClippedSummary(r.mean_sqrt_trace).mean;
+  return row;
+}
+
+namespace {
+std::string Fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), f, a);
+  return buf;
+}
+std::string MeanStd(const estimator::MetricSummary& s, const char* f) {
+  return Fmt(f, s.mean) + " ± " + Fmt(f, s.std);
+}
+nlohmann::json SummaryJson(const estimator::MetricSummary& s) {
+  return {{"mean", s.mean}, {"std", s.std}, {"n", s.n_total}, {"n_kept", s.n_kept},
+          {"p5", s.p_lo},   {"p95", s.p_hi}};
+}
+}  // namespace
+
+std::string MarkdownTable(const std::vector<TableRow>& rows) {
+  std::string s =
+      "| Method | N | RMSE (m) | Tri Valid (%) | Visibility (%) | Conv. (steps) | Coll. (%) | "
+      "Track Loss | sqrt tr Σ (m) |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    const auto& m = r.metrics;
+    s += "| " + r.method + " | " + std::to_string(r.n) + " | " + MeanStd(m.rmse_m, "%.3f") +
+         " | " + MeanStd(m.tri_valid_pct, "%.1f") + " | " + MeanStd(m.visibility_pct, "%.1f") +
+         " | " + Fmt("%.1f", m.convergence_steps.mean) + " | " +
+         Fmt("%.3f", m.collisions_pct.mean) + " | " + Fmt("%.1f", m.track_loss.mean) + " | " +
+         Fmt("%.3f", r.mean_sqrt_trace_m) + " |\n";
+  }
+  return s;
+}
+
+nlohmann::json RowJson(const TableRow& r) {
+  const auto& m = r.metrics;
+  return {{"method", r.method},
+          {"N", r.n},
+          {"rmse_m", SummaryJson(m.rmse_m)},
+          {"tri_valid_pct", SummaryJson(m.tri_valid_pct)},
+          {"visibility_pct", SummaryJson(m.visibility_pct)},
+          {"convergence_steps", SummaryJson(m.convergence_steps)},
+          {"collisions_pct", SummaryJson(m.collisions_pct)},
+          {"track_loss", SummaryJson(m.track_loss)},
+          {"mean_sqrt_trace_m", r.mean_sqrt_trace_m}};
+}
+
+}  // namespace datri::trainer

@@ -1,0 +1,24 @@
+// Formatting of evaluation results: the paper's Table II row (Markdown and JSON).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "trainer/core/env/evaluate.h"
+
+namespace datri::trainer {
+
+struct TableRow {
+  std::string method;
+  int n = 0;
+  estimator::AggregateMetrics metrics;
+  double mean_sqrt_trace_m = 0.0;
+};
+
+TableRow MakeRow(const std::string& method, const EvalResult& r);
+std::string MarkdownTable(const std::vector<TableRow>& rows);
+nlohmann::json RowJson(const TableRow& row);
+
+}  // namespace datri::trainer
