@@ -1,0 +1,14 @@
+# Tests of the vectorized environment (trainer/core/env) and the agent task layer it composes
+# (agents/core: records, observations, rewards, scripted baseline).
+add_executable(env_test env_test.cc observation_test.cc curriculum_test.cc alloc_test.cc)
+datri_target_defaults(env_test)
+target_compile_definitions(env_test PRIVATE DATRI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(env_test PRIVATE datri_env GTest::gtest_main)
+gtest_discover_tests(env_test PROPERTIES LABELS unit)
+
+add_executable(env_eval_tool_test eval_tool_test.cc)
+datri_target_defaults(env_eval_tool_test)
+target_compile_definitions(env_eval_tool_test PRIVATE DATRI_EVAL_BIN="$<TARGET_FILE:datri-eval>")
+add_dependencies(env_eval_tool_test datri-eval)
+target_link_libraries(env_eval_tool_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+gtest_discover_tests(env_eval_tool_test PROPERTIES LABELS unit)

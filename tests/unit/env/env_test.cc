@@ -1,0 +1,263 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agents/core/base/config_error.h"
+#include "agents/core/scripted_policy.h"
+#include "tests/unit/env/env_test_util.h"
+#include "trainer/core/env/evaluate.h"
+
+namespace datri::trainer {
+namespace {
+
+using testing::Buffers;
+using testing::FullDifficulty;
+using testing::RandomActions;
+
+struct Trajectory {
+  std::vector<float> obs, reward;
+  std::vector<std::uint8_t> flags;
+};
+
+Trajectory RunEnv(const EnvConfig& cfg, int envs, int threads, std::uint64_t seed, int steps) {
+  VectorEnv env(cfg, envs, threads);
+  Buffers b(env);
+  env.Reset(seed, b.obs.data(), b.state.data());
+  Rng rng(99);
+  Trajectory t;
+  for (int k = 0; k < steps; ++k) {
+    RandomActions(rng, b.actions);
+    env.Step(b.actions.data(), b.Out());
+    t.obs.insert(t.obs.end(), b.obs.begin(), b.obs.end());
+    t.reward.insert(t.reward.end(), b.reward.begin(), b.reward.end());
+    for (int e = 0; e < envs; ++e) t.flags.push_back(b.terminated[e] * 2 + b.truncated[e]);
+  }
+  return t;
+}
+
+TEST(VectorEnv, SameSeedSameTrajectoriesForAnyThreadCount) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.episode_s = 3.0;  // several auto-resets inside the run
+  const Trajectory a = RunEnv(cfg, 6, 1, 7, 200);
+  const Trajectory b = RunEnv(cfg, 6, 2, 7, 200);
+  const Trajectory c = RunEnv(cfg, 6, 3, 7, 200);
+  EXPECT_EQ(a.obs, b.obs);
+  EXPECT_EQ(a.reward, b.reward);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(a.obs, c.obs);
+  const Trajectory d = RunEnv(cfg, 6, 2, 8, 200);
+  EXPECT_NE(a.obs, d.obs);
+}
+
+TEST(VectorEnv, WorldSeedIsSeedPlusIndex) {
+  // World 1 of an env seeded 10 starts like world 0 of an env seeded 11.
+  const EnvConfig cfg = FullDifficulty();
+  VectorEnv both(cfg, 2, 1), one(cfg, 1, 1);
+  Buffers bb(both), b1(one);
+  both.Reset(10, bb.obs.data(), bb.state.data());
+  one.Reset(11, b1.obs.data(), b1.state.data());
+  const int o = one.obs_dim() * cfg.num_agents;
+  for (int k = 0; k < o; ++k) ASSERT_EQ(bb.obs[o + k], b1.obs[k]) << k;
+}
+
+// AoI in the observation equals receive time - generation time. With a deterministic channel
+// (fixed interval 4 dt, fixed latency 2 dt, no loss, dt = 1/32 s exactly representable), the
+// teammate's record generated at step 4m arrives at step 4m + 2, so at step k >= 2 the held
+// record is the one of m = floor((k - 2) / 4) and AoI = (k - 4m) dt. Before the first arrival
+// the record from the pre-roll (generated at -1 s) is held: AoI = 1 + k dt.
+TEST(VectorEnv, AoiInObservationsEqualsReceiveMinusGenerationTime) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.dt_s = 1.0 / 32.0;
+  auto& ia = cfg.channel.inter_agent;
+  ia.interval.model = channel::IntervalKind::kFixed;
+  ia.interval.value_s = 4.0 / 32.0;
+  ia.interval.min_interval_s = 0.0;
+  ia.latency.model = channel::LatencyKind::kFixed;
+  ia.latency.value_s = 2.0 / 32.0;
+  ia.loss.model = channel::LossKind::kBernoulli;
+  ia.loss.drop_prob = 0.0;
+  cfg.observation.aoi_scale_s = 1.0;
+  cfg.observation.aoi_clip = 100.0;
+  cfg.target.motion = target::MotionType::kStationary;
+  VectorEnv env(cfg, 1, 1);
+  Buffers b(env);
+  env.Reset(3, b.obs.data(), b.state.data());
+  const int aoi_index = 12 + 4 + 15;  // ego, ego detection, teammate block without its AoI
+  ASSERT_EQ(env.obs_dim(), aoi_index + 1 + 5 + 7);
+  const double dt = cfg.dt_s;
+  EXPECT_NEAR(b.obs[aoi_index], 1.0, 1e-6);
+  for (int k = 1; k <= 100; ++k) {
+    env.Step(b.actions.data(), b.Out());
+    ASSERT_EQ(b.terminated[0] + b.truncated[0], 0);
+    const double expected = k < 2 ? 1.0 + k * dt : (k - 4 * ((k - 2) / 4)) * dt;
+    for (int i = 0; i < 2; ++i) {
+      const float got = b.obs[i * env.obs_dim() + aoi_index];
+      ASSERT_NEAR(got, expected, 1e-5) << "step " << k << " agent " << i;
+      ASSERT_NEAR(env.View(0, i).mates[0].aoi_s, expected, 1e-9);
+    }
+  }
+}
+
+TEST(VectorEnv, RewardPathChangesRewardsNeverObservations) {
+  EnvConfig perception = FullDifficulty();
+  EnvConfig privileged = perception;
+  privileged.reward.path = agents::RewardPath::kPrivileged;
+  VectorEnv a(perception, 4, 1), b(privileged, 4, 1);
+  Buffers ba(a), bb(b);
+  a.Reset(5, ba.obs.data(), ba.state.data());
+  b.Reset(5, bb.obs.data(), bb.state.data());
+  ScriptedEvalPolicy scripted;
+  std::vector<std::uint8_t> start(4, 0);
+  double reward_diff = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    scripted.Act(a, ba.obs.data(), start.data(), ba.actions.data());
+    scripted.Act(b, bb.obs.data(), start.data(), bb.actions.data());
+    ASSERT_EQ(ba.actions, bb.actions) << "step " << k;
+    a.Step(ba.actions.data(), ba.Out());
+    b.Step(bb.actions.data(), bb.Out());
+    ASSERT_EQ(ba.obs, bb.obs) << "step " << k;
+    ASSERT_EQ(ba.state, bb.state) << "step " << k;
+    for (std::size_t r = 0; r < ba.reward.size(); ++r)
+      reward_diff += std::abs(ba.reward[r] - bb.reward[r]);
+  }
+  EXPECT_GT(reward_diff, 1.0);  // the noisy and clean geometry give different r_tri and r_img
+}
+
+TEST(VectorEnv, TimeLimitIsATruncationWithFinalState) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.episode_s = 0.5;  // 15 steps
+  cfg.target.motion = target::MotionType::kStationary;
+  VectorEnv env(cfg, 2, 1);
+  Buffers b(env);
+  env.Reset(1, b.obs.data(), b.state.data());
+  const int time_index = 15 * 2 + 6 + 5;
+  for (int k = 1; k <= 15; ++k) {
+    env.Step(b.actions.data(), b.Out());
+    for (int e = 0; e < 2; ++e) {
+      ASSERT_EQ(b.terminated[e], 0) << "step " << k;
+      ASSERT_EQ(b.truncated[e], k == 15 ? 1 : 0) << "step " << k;
+      ASSERT_EQ(b.episode[e].ended, k == 15);
+    }
+  }
+  EXPECT_EQ(b.episode[0].length, 15);
+  EXPECT_EQ(env.LastStep(0).end, EndReason::kTruncated);
+  // final_state is the last state of the old episode (time fraction 1), state the new one's (0).
+  EXPECT_FLOAT_EQ(b.final_state[time_index], 1.0f);
+  EXPECT_FLOAT_EQ(b.state[time_index], 0.0f);
+}
+
+TEST(VectorEnv, CrashIsTerminalWithPenalty) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.termination.crash_distance_m = 1e4;  // every pair is "too close"
+  VectorEnv env(cfg, 1, 1);
+  Buffers b(env);
+  env.Reset(1, b.obs.data(), b.state.data());
+  env.Step(b.actions.data(), b.Out());
+  EXPECT_EQ(b.terminated[0], 1);
+  EXPECT_EQ(b.truncated[0], 0);
+  EXPECT_EQ(env.LastStep(0).end, EndReason::kCrash);
+  // r_tri <= s_tri / floor and r_img <= s_ctr + s_sz bound the positive part.
+  const auto& r = cfg.reward;
+  EXPECT_LT(b.reward[0], r.s_tri / r.tri_floor_m + r.s_ctr + r.s_sz - r.terminal_penalty + 1e-6);
+}
+
+TEST(VectorEnv, LeavingTheArenaIsTerminal) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.termination.arena_half_size_m = 0.5;  // every agent spawns outside
+  VectorEnv env(cfg, 1, 1);
+  Buffers b(env);
+  env.Reset(1, b.obs.data(), b.state.data());
+  env.Step(b.actions.data(), b.Out());
+  EXPECT_EQ(b.terminated[0], 1);
+  EXPECT_EQ(env.LastStep(0).end, EndReason::kOutOfBounds);
+}
+
+TEST(VectorEnv, LosingTheTargetBeyondTheTimeoutIsTerminal) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.agent.detection.range_limit = 1.0;  // never detected
+  cfg.termination.target_lost_s = 1.0;
+  VectorEnv env(cfg, 1, 1);
+  Buffers b(env);
+  env.Reset(1, b.obs.data(), b.state.data());
+  int end_step = -1;
+  for (int k = 1; k <= 40 && end_step < 0; ++k) {
+    env.Step(b.actions.data(), b.Out());
+    if (b.terminated[0]) end_step = k;
+  }
+  // lost time accumulates dt per step and must exceed 1 s: step 31 (30 dt = 1 s, up to rounding).
+  EXPECT_GE(end_step, 30);
+  EXPECT_LE(end_step, 31);
+  EXPECT_EQ(env.LastStep(0).end, EndReason::kTargetLost);
+}
+
+TEST(VectorEnv, RejectsInvalidConfigurationNamingTheField) {
+  EnvConfig cfg;
+  cfg.num_agents = 5;
+  try {
+    VectorEnv env(cfg, 1, 1);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "num_agents");
+  }
+  try {
+    LoadEnvConfig(YAML::Load("reward: {path: fast}"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "reward.path");
+  }
+  try {
+    LoadEnvConfig(YAML::Load("channel: {inter_agent: {loss: {model: bernoulli, drop_prob: 2}}}"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("drop_prob"), std::string::npos) << e.what();
+  }
+  try {
+    LoadEnvConfig(YAML::Load("observaton: {use_aoi: false}"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "observaton");
+  }
+}
+
+TEST(VectorEnv, ThreeAndFourAgentsWork) {
+  for (int c : {3, 4}) {
+    EnvConfig cfg = FullDifficulty();
+    cfg.num_agents = c;
+    VectorEnv env(cfg, 2, 2);
+    EXPECT_EQ(env.obs_dim(), 12 + 4 + (c - 1) * 16 + 5 + 7);
+    Buffers b(env);
+    env.Reset(1, b.obs.data(), b.state.data());
+    ScriptedEvalPolicy scripted;
+    std::vector<std::uint8_t> start(2, 0);
+    int valid = 0;
+    for (int k = 0; k < 120; ++k) {
+      scripted.Act(env, b.obs.data(), start.data(), b.actions.data());
+      env.Step(b.actions.data(), b.Out());
+      for (float x : b.obs) ASSERT_TRUE(std::isfinite(x));
+      valid += env.LastStep(0).tri_valid;
+    }
+    EXPECT_GT(valid, 60) << c << " agents";
+  }
+}
+
+// The scripted baseline localises a stationary target at full noise and delay with a valid
+// triangulation most of the time. Measured at this seed: tri valid 90.5%, RMSE 1.41 m (32 episodes;
+// datri-eval --config <stationary> --episodes 32 --envs 16 --seed 2024 gives the same row).
+TEST(ScriptedBaseline, LocalisesAStationaryTargetAtFullNoise) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.target.motion = target::MotionType::kStationary;
+  VectorEnv env(cfg, 16, 2);
+  ScriptedEvalPolicy scripted;
+  EvalOptions opt;
+  opt.episodes = 32;
+  opt.seed = 2024;
+  const EvalResult r = Evaluate(env, scripted, opt);
+  const auto s = r.episodes.Summarize();
+  EXPECT_EQ(s.episodes, 32);
+  EXPECT_GT(s.tri_valid_pct.mean, 75.0);
+  EXPECT_LT(s.rmse_m.mean, 2.5);
+  EXPECT_GT(s.visibility_pct.mean, 75.0);
+}
+
+}  // namespace
+}  // namespace datri::trainer
