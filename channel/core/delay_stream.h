@@ -42,6 +42,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <limits>
 #include <type_traits>
 
@@ -91,6 +92,7 @@ class DelayStream {
     loss_.Reset(profile_.loss, rng_);
     next_tx_time_ = -std::numeric_limits<double>::infinity();
     n_in_flight_ = 0;
+    earliest_arrival_ = std::numeric_limits<double>::infinity();
     next_seq_ = 0;
     has_data_ = false;
     held_ = Record{};
@@ -145,6 +147,7 @@ class DelayStream {
     p.arrival_time = now + latency;
     p.seq = next_seq_++;
     fill(p.record);
+    UpdateEarliestArrival();
     return OfferOutcome::kInFlight;
   }
 
@@ -152,6 +155,8 @@ class DelayStream {
   // many replaced the held record.
   int Advance(double now) {
     int replaced = 0;
+    // Most calls deliver nothing: the earliest arrival, kept up to date, avoids touching slots.
+    if (n_in_flight_ == 0 || now < earliest_arrival_) return 0;
     while (n_in_flight_ > 0) {
       std::size_t best = Capacity;
       for (std::size_t i = 0; i < n_in_flight_; ++i) {
@@ -176,6 +181,7 @@ class DelayStream {
       slots_[best] = slots_[n_in_flight_ - 1];
       --n_in_flight_;
     }
+    UpdateEarliestArrival();
     return replaced;
   }
 
@@ -206,20 +212,29 @@ class DelayStream {
     std::uint64_t seq = 0;
   };
 
-  ChannelProfile profile_;
-  Rng rng_;
-  LossProcess loss_;
-  double delay_scale_ = 1.0;
-  double drop_scale_ = 1.0;
+  void UpdateEarliestArrival() {
+    double t = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n_in_flight_; ++i) t = std::min(t, slots_[i].arrival_time);
+    earliest_arrival_ = t;
+  }
+
+  // Hot fields first, the held record next, the in-flight slots last: a step reads the header
+  // and the held record of every stream, but rarely the slots.
   double next_tx_time_ = 0.0;
-  std::uint64_t next_seq_ = 0;
+  double earliest_arrival_ = 0.0;
   std::size_t n_in_flight_ = 0;
-  std::array<Packet, Capacity> slots_{};
   bool has_data_ = false;
-  Record held_{};
   double held_gen_time_ = 0.0;
   double held_arrival_time_ = 0.0;
+  double delay_scale_ = 1.0;
+  double drop_scale_ = 1.0;
+  Rng rng_;
+  LossProcess loss_;
+  std::uint64_t next_seq_ = 0;
+  Record held_{};
+  ChannelProfile profile_;
   StreamCounters counters_;
+  std::array<Packet, Capacity> slots_{};
 };
 
 }  // namespace datri::channel

@@ -4,3 +4,9 @@ add_library(datri_env curriculum.cc episode_config.cc env_config.cc spawn.cc wor
 datri_target_defaults(datri_env)
 target_link_libraries(datri_env PUBLIC datri_agents_task datri_target_core datri_channel_core
                                        datri_estimator_core datri_agents_policy Threads::Threads)
+
+if(DATRI_BUILD_BENCHMARKS)
+  add_executable(vecenv_bench vecenv_bench.cc)
+  datri_target_defaults(vecenv_bench)
+  target_link_libraries(vecenv_bench PRIVATE datri_env benchmark::benchmark)
+endif()

@@ -245,6 +245,13 @@ void VectorEnv::Step(const float* actions, const StepOutput& out) {
   const std::size_t c = static_cast<std::size_t>(config_.num_agents);
   auto body = [&](int b, int e) {
     for (int w = b; w < e; ++w) {
+      // The streams of a world are kilobytes apart; fetching the next world's stream headers
+      // while this one steps hides most of the cache misses of its first touch.
+      if (w + 1 < e) {
+        const World& next = *worlds_[w + 1];
+        for (const Stream& s : next.links) __builtin_prefetch(&s);
+        for (const Stream& s : next.to_estimator) __builtin_prefetch(&s);
+      }
       StepWorld(*worlds_[w], actions + w * c * kActionDim, out.obs + w * c * obs_dim_,
                 out.state + w * c * state_dim_, out.reward + w * c, out.terminated + w,
                 out.truncated + w, out.final_state ? out.final_state + w * c * state_dim_ : nullptr,
