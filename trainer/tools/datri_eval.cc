@@ -27,11 +27,92 @@ struct Args {
   int threads = 0;
   std::uint64_t seed = 1;
   double level = 1.0;
-  std::string json_out, markdown_out, sweep, sweep_csv = "sweep.csv", trace_csv;
+  std::string json_out, markdown_out, sweep, sweep_csv = "sweep.csv", trace_csv, timeseries_csv;
   int sweep_points = 11;
   int trace_episodes = 1;
   bool quiet = false;
+  std::vector<std::string> table;
+  bool no_paper = false;
 };
+
+// The paper's Table II, keyed by the condition names of trainer/configs/*.yaml.
+struct PaperRow {
+  const char* key;
+  const char* label;
+  double rmse, rmse_std, valid, vis, conv, coll, loss;
+};
+constexpr PaperRow kPaper[] = {
+    {"noisy", "noisy (perception-consistent) reward", 0.547, 0.217, 78.1, 84.1, 75.3, 0.155, 6.1},
+    {"clean", "clean (privileged) reward", 0.633, -1, 79.1, 86.7, 51.9, 0.251, 8.3},
+    {"no_aoi", "no AoI", 0.701, -1, 68.5, 83.2, 52.0, 0.269, 8.9},
+    {"angular_only", "angular-only covariance", 1.546, -1, 32.2, 54.9, 89.1, 0.193, 17.3},
+    {"mlp_stacked", "MLP, stacked observations", 1.561, -1, 0.7, 2.2, 5.0, 0.260, 0.9},
+};
+
+const PaperRow* FindPaper(const std::string& method) {
+  for (const auto& p : kPaper)
+    if (method == p.key) return &p;
+  return nullptr;
+}
+
+std::string F(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof(b), f, v);
+  return b;
+}
+
+// Combines rows written by --json into one comparison table (Markdown and JSON), each of the
+// five conditions followed by the paper's figures.
+int WriteComparison(const Args& a) {
+  nlohmann::json out = nlohmann::json::array();
+  std::string md =
+      "| Method | N | RMSE (m) | Tri Valid (%) | Visibility (%) | Conv. (steps) | Coll. (%) | "
+      "Track Loss |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& file : a.table) {
+    std::ifstream f(file);
+    if (!f) throw std::runtime_error("cannot read " + file);
+    nlohmann::json j;
+    try {
+      f >> j;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(file + ": not a datri-eval --json file: " + e.what());
+    }
+    for (const char* k : {"method", "N", "rmse_m", "tri_valid_pct", "visibility_pct",
+                          "convergence_steps", "collisions_pct", "track_loss"})
+      if (!j.contains(k)) throw std::runtime_error(file + ": missing field '" + k + "'");
+    const std::string method = j["method"].get<std::string>();
+    auto mean = [&](const char* k) { return j[k]["mean"].get<double>(); };
+    md += "| " + method + " | " + std::to_string(j["N"].get<int>()) + " | " +
+          F("%.3f", mean("rmse_m")) + " ± " + F("%.3f", j["rmse_m"]["std"].get<double>()) +
+          " | " + F("%.1f", mean("tri_valid_pct")) + " | " + F("%.1f", mean("visibility_pct")) +
+          " | " + F("%.1f", mean("convergence_steps")) + " | " +
+          F("%.3f", mean("collisions_pct")) + " | " + F("%.1f", mean("track_loss")) + " |\n";
+    nlohmann::json row = {{"method", method}, {"source", file}, {"ours", j}};
+    if (const PaperRow* p = a.no_paper ? nullptr : FindPaper(method)) {
+      md += std::string("| *paper: ") + p->label + "* | >4000 | " + F("%.3f", p->rmse) +
+            (p->rmse_std >= 0 ? " ± " + F("%.3f", p->rmse_std) : std::string()) + " | " +
+            F("%.1f", p->valid) + " | " + F("%.1f", p->vis) + " | " + F("%.1f", p->conv) +
+            " | " + F("%.3f", p->coll) + " | " + F("%.1f", p->loss) + " |\n";
+      row["paper"] = {{"rmse_m", p->rmse},        {"tri_valid_pct", p->valid},
+                      {"visibility_pct", p->vis}, {"convergence_steps", p->conv},
+                      {"collisions_pct", p->coll}, {"track_loss", p->loss}};
+      if (p->rmse_std >= 0) row["paper"]["rmse_std_m"] = p->rmse_std;
+    }
+    out.push_back(row);
+  }
+  std::printf("%s", md.c_str());
+  if (!a.markdown_out.empty()) {
+    std::ofstream f(a.markdown_out);
+    if (!f) throw std::runtime_error("cannot write " + a.markdown_out);
+    f << md;
+  }
+  if (!a.json_out.empty()) {
+    std::ofstream f(a.json_out);
+    if (!f) throw std::runtime_error("cannot write " + a.json_out);
+    f << out.dump(2) << "\n";
+  }
+  return 0;
+}
 
 void Progress(int done, int total, bool tty) {
   static int last = -1;
@@ -93,7 +174,8 @@ int main(int argc, char** argv) {
   CLI::App app{"datri-eval: evaluate a policy on the vectorized environment at full difficulty "
                "and print the paper's Table II columns"};
   Args a;
-  app.add_option("--config", a.config, "environment YAML (EnvConfig; default: built-in defaults)")
+  app.add_option("--config", a.config, "environment YAML (EnvConfig, or a datri-train run file whose env: "
+                             "section is used; default: built-in defaults)")
       ->check(CLI::ExistingFile);
   app.add_option("--policy", a.policy, "'scripted' or a policy file")->capture_default_str();
   app.add_option("--name", a.name, "method name in the table (default: the policy)");
@@ -115,11 +197,28 @@ int main(int argc, char** argv) {
   app.add_option("--trace", a.trace_csv, "write per-timestep metrics and trajectories as CSV");
   app.add_option("--trace-episodes", a.trace_episodes, "episodes of world 0 in the trace")
       ->capture_default_str();
+  app.add_option("--timeseries", a.timeseries_csv,
+                 "write per-timestep means over episodes (RMSE, sqrt tr Σ, visibility) as CSV");
   app.add_flag("--quiet,-q", a.quiet, "no progress output");
+  app.add_option("--table", a.table,
+                 "combine rows written by --json into one comparison table (Markdown to stdout "
+                 "and --markdown, JSON to --json), with the paper's Table II figures beside rows "
+                 "named noisy, clean, no_aoi, angular_only, mlp_stacked; evaluates nothing")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--no-paper", a.no_paper, "with --table: leave out the paper's figures");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    EnvConfig cfg = a.config.empty() ? EnvConfig{} : LoadEnvConfigFile(a.config);
+    if (!a.table.empty()) return WriteComparison(a);
+    EnvConfig cfg;
+    if (!a.config.empty()) {
+      // An EnvConfig file, or a datri-train run file (its env: section is used).
+      const YAML::Node root = YAML::LoadFile(a.config);
+      if (root.IsMap() && root["env"] && (root["trainer"] || root["run"] || root.size() == 1))
+        cfg = LoadEnvConfig(root["env"], "env");
+      else
+        cfg = LoadEnvConfigFile(a.config);
+    }
     cfg.curriculum.pinned_level = a.level;
     Validate(cfg);
     const bool tty = isatty(fileno(stderr));
@@ -171,6 +270,15 @@ int main(int argc, char** argv) {
       f << j.dump(2) << "\n";
     } else if (!a.quiet) {
       std::printf("%s\n", j.dump().c_str());
+    }
+    if (!a.timeseries_csv.empty()) {
+      std::ofstream f(a.timeseries_csv);
+      if (!f) throw std::runtime_error("cannot write " + a.timeseries_csv);
+      f << "step,t_s,episodes,valid,rmse_m,sqrt_trace_m,visibility_pct\n";
+      for (int k = 0; k < res.profile.num_steps(); ++k)
+        f << k + 1 << "," << (k + 1) * cfg.dt_s << "," << res.profile.EpisodesAt(k) << ","
+          << res.profile.ValidAt(k) << "," << res.profile.RmseAt(k) << ","
+          << res.profile.SqrtTraceAt(k) << "," << res.profile.VisibilityPctAt(k) << "\n";
     }
     if (!a.markdown_out.empty()) {
       std::ofstream f(a.markdown_out);
