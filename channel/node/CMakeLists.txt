@@ -1,0 +1,4 @@
+add_executable(datri-channel main.cc channel_node.cc)
+datri_target_defaults(datri-channel)
+target_link_libraries(datri-channel PRIVATE datri_node_support datri_channel_core datri_agents_task
+                                            nlohmann_json::nlohmann_json)

@@ -1,0 +1,275 @@
+#include "channel/node/channel_node.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "agents/core/base/config_error.h"
+
+#include "agents/core/record.h"
+#include "estimator/core/metrics.h"
+#include "trainer/core/env/curriculum.h"
+
+namespace datri::channel {
+
+using Clock = std::chrono::steady_clock;
+using trainer::CurriculumDim;
+
+namespace {
+double Pct(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return estimator::Percentile(v, p);
+}
+void AddCounters(StreamCounters& a, const StreamCounters& b) {
+  a.offered += b.offered;
+  a.transmitted += b.transmitted;
+  a.dropped_loss += b.dropped_loss;
+  a.dropped_overflow += b.dropped_overflow;
+  a.delivered += b.delivered;
+  a.discarded_stale += b.discarded_stale;
+}
+}  // namespace
+
+ChannelNode::ChannelNode(const deploy::Scenario& scenario, bus::Bus& bus)
+    : sc_(scenario),
+      n_(scenario.env.num_agents),
+      episode_sub_(bus.Subscriber<bus::Episode>(bus::kTopicEpisode)),
+      state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
+      det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
+      link_state_pub_(bus.Publisher<bus::LinkAgentState>(bus::kTopicLinkAgentState)),
+      clean_state_pub_(bus.Publisher<bus::LinkAgentState>(bus::kTopicLinkCleanAgentState)),
+      link_det_pub_(bus.Publisher<bus::LinkDetection>(bus::kTopicLinkDetection)),
+      clean_det_pub_(bus.Publisher<bus::LinkDetection>(bus::kTopicLinkCleanDetection)),
+      stats_pub_(bus.Publisher<bus::ChannelStats>(bus::kTopicChannelStats)) {
+  if (sc_.system.network != deploy::Network::kEmulated)
+    throw ConfigError("system.network", "datri-channel runs only with network: emulated");
+  for (int src = 0; src < n_; ++src) {
+    for (int dst = 0; dst < n_; ++dst) {
+      if (dst == src) continue;
+      AddLink(static_cast<std::uint32_t>(src), static_cast<std::uint32_t>(dst));
+    }
+    AddLink(static_cast<std::uint32_t>(src), static_cast<std::uint32_t>(sc_.system.estimator_id));
+  }
+}
+
+void ChannelNode::AddLink(std::uint32_t src, std::uint32_t dst) {
+  Link l;
+  l.src = src;
+  l.dst = dst;
+  l.stream = std::make_unique<Stream>(sc_.env.channel.inter_agent, 0);
+  links_.push_back(std::move(l));
+}
+
+void ChannelNode::StartEpisode(const bus::Episode& ep) {
+  episode_ = ep;
+  in_episode_ = true;
+  clock_ = {ep.start_time_ns, sc_.system.time_scale};
+  const auto levels = deploy::PinnedLevels(ep.curriculum_level);
+  std::uint64_t k = 0;
+  for (Link& l : links_) {
+    l.stream->Reset(Rng::Derive(ep.seed, 1000 + k++)());
+    l.stream->SetDelayScale(Level(levels, CurriculumDim::kCommDelay));
+    l.stream->SetDropScale(Level(levels, CurriculumDim::kCommDropout));
+  }
+  noise_rng_ = Rng::Derive(ep.seed, 900);
+  pend_state_.clear();
+  pend_det_.clear();
+}
+
+void ChannelNode::EndEpisode() {
+  for (Link& l : links_) {
+    AddCounters(l.total, l.stream->counters());
+    l.stream->Reset(0);
+  }
+  in_episode_ = false;
+}
+
+void ChannelNode::TakeInputs() {
+  for (const auto& s : state_sub_.Take()) {
+    if (!in_episode_ || s.episode_id != episode_.episode_id || s.agent_id >= static_cast<std::uint32_t>(n_) ||
+        !deploy::Finite(s)) {
+      if (!(in_episode_ && s.episode_id + 1 == episode_.episode_id) && in_episode_) ++rejected_;
+      continue;
+    }
+    pend_state_[{s.agent_id, s.step}] = s;
+  }
+  for (const auto& d : det_sub_.Take()) {
+    if (!in_episode_ || d.episode_id != episode_.episode_id || d.agent_id >= static_cast<std::uint32_t>(n_) ||
+        !deploy::Finite(d)) {
+      if (!(in_episode_ && d.episode_id + 1 == episode_.episode_id) && in_episode_) ++rejected_;
+      continue;
+    }
+    pend_det_[{d.agent_id, d.step}] = d;
+  }
+  const double s_noise = Level(deploy::PinnedLevels(episode_.curriculum_level), CurriculumDim::kObservationNoise);
+  const agents::RecordNoise noise =
+      agents::RecordNoiseFromSigmas(sc_.env.estimator.sigma, sc_.env.velocity_noise_mps);
+  const double now = clock_.Now();
+  for (auto it = pend_det_.begin(); it != pend_det_.end();) {
+    auto s = pend_state_.find(it->first);
+    if (s == pend_state_.end()) {
+      ++it;
+      continue;
+    }
+    Packet p;
+    p.state = s->second;
+    p.det = it->second;
+    p.rec.clean = deploy::RecordFromMessages(p.state, p.det);
+    agents::AddRecordNoise(p.rec.clean, p.rec.noisy, noise, s_noise, noise_rng_);
+    const double gen = clock_.Sim(p.state.header.gen_time_ns);
+    const std::uint32_t src = it->first.first;
+    for (Link& l : links_) {
+      if (l.src != src) continue;
+      l.aoi_sum += l.stream->Aoi(now);
+      ++l.aoi_n;
+      if (p.state.step == 0 && !l.stream->has_data() && l.stream->counters().offered == 0) {
+        // Pre-roll as VectorEnv: a record generated 1 s before the episode.
+        Packet pre = p;
+        pre.state.header.gen_time_ns = pre.det.header.gen_time_ns = clock_.Wall(-1.0);
+        l.stream->Offer(-1.0, pre, -1.0);
+      }
+      l.stream->Offer(now, p, gen);
+    }
+    pend_state_.erase(s);
+    it = pend_det_.erase(it);
+  }
+  // Halves never paired (a sample lost on the wire) are dropped after a while.
+  auto prune = [&](auto& m) {
+    if (m.size() < 512) return;
+    m.erase(m.begin(), std::next(m.begin(), static_cast<long>(m.size() - 256)));
+  };
+  prune(pend_state_);
+  prune(pend_det_);
+}
+
+void ChannelNode::Release() {
+  if (!in_episode_) return;
+  const std::int64_t now_ns = deploy::WallNowNs();
+  const double now = clock_.Sim(now_ns);
+  for (Link& l : links_) {
+    if (l.stream->Advance(now) == 0) continue;
+    const Packet& p = l.stream->held();
+    const double scheduled = l.stream->held_arrival_time();
+    if (scheduled > 0.0) added_latency_ns_.push_back((now - scheduled) / clock_.scale * 1e9);
+    if (l.stream->held_gen_time() > -0.5) l.latency_s.push_back(now - l.stream->held_gen_time());
+    bus::LinkAgentState ls{l.dst, l.src, now_ns, p.state};
+    bus::LinkDetection ld{l.dst, l.src, now_ns, p.det};
+    clean_state_pub_.Publish(ls);
+    clean_det_pub_.Publish(ld);
+    deploy::WriteRecord(p.rec.noisy, sc_.env.agent.camera, ls.state, ld.detection);
+    link_state_pub_.Publish(ls);
+    link_det_pub_.Publish(ld);
+  }
+}
+
+void ChannelNode::PublishStats() {
+  for (const Link& l : links_) {
+    StreamCounters c = l.total;
+    AddCounters(c, l.stream->counters());
+    bus::ChannelStats s;
+    s.header = {0, stats_seq_++, deploy::WallNowNs()};
+    s.link = std::to_string(l.src) + "->" +
+             (l.dst == static_cast<std::uint32_t>(sc_.system.estimator_id) ? std::string("estimator")
+                                                                           : std::to_string(l.dst));
+    s.src_id = l.src;
+    s.dst_id = l.dst;
+    s.sent = c.transmitted;
+    s.dropped = c.dropped_loss + c.dropped_overflow;
+    s.delivered = c.delivered;
+    s.latency_p50_ns = static_cast<std::int64_t>(Pct(l.latency_s, 50) * 1e9);
+    s.latency_p99_ns = static_cast<std::int64_t>(Pct(l.latency_s, 99) * 1e9);
+    s.mean_aoi_ns = l.aoi_n ? static_cast<std::int64_t>(l.aoi_sum / l.aoi_n * 1e9) : 0;
+    stats_pub_.Publish(s);
+  }
+}
+
+void ChannelNode::WriteReport() const {
+  nlohmann::json j;
+  j["added_latency_wall_ms"] = {{"p50", Pct(added_latency_ns_, 50) * 1e-6},
+                                {"p99", Pct(added_latency_ns_, 99) * 1e-6},
+                                {"n", added_latency_ns_.size()}};
+  j["time_scale"] = sc_.system.time_scale;
+  j["rejected_inputs"] = rejected_;
+  for (const Link& l : links_) {
+    StreamCounters c = l.total;
+    AddCounters(c, l.stream->counters());
+    double mean = 0.0;
+    for (double x : l.latency_s) mean += x / static_cast<double>(l.latency_s.size());
+    j["links"].push_back({{"src", l.src},
+                          {"dst", l.dst},
+                          {"offered", c.offered},
+                          {"sent", c.transmitted},
+                          {"dropped_loss", c.dropped_loss},
+                          {"dropped_overflow", c.dropped_overflow},
+                          {"delivered", c.delivered},
+                          {"discarded_stale", c.discarded_stale},
+                          {"latency_mean_ms", mean * 1e3},
+                          {"latency_p50_ms", Pct(l.latency_s, 50) * 1e3},
+                          {"latency_p99_ms", Pct(l.latency_s, 99) * 1e3},
+                          {"mean_aoi_ms", l.aoi_n ? l.aoi_sum / l.aoi_n * 1e3 : 0.0}});
+  }
+  std::filesystem::create_directories(sc_.system.output);
+  std::ofstream(std::filesystem::path(sc_.system.output) / "channel.json") << j.dump(2) << "\n";
+}
+
+int ChannelNode::Run() {
+  {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s);
+    while (Clock::now() < deadline && !deploy::StopRequested() &&
+           (link_state_pub_.MatchedSubscribers() < n_ + 1 || link_det_pub_.MatchedSubscribers() < n_ + 1 ||
+            state_sub_.MatchedPublishers() < n_))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    spdlog::info("channel: {} link readers, {} agent writers", link_state_pub_.MatchedSubscribers(),
+                 state_sub_.MatchedPublishers());
+  }
+  auto next_stats = Clock::now();
+  auto idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
+  int code = 130;
+  while (!deploy::StopRequested()) {
+    bool done = false;
+    for (const auto& ep : episode_sub_.Take()) {
+      if (ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart)) {
+        if ((in_episode_ && ep.episode_id == episode_.episode_id) ||
+            static_cast<int>(ep.episode_id) < episodes_done_)
+          continue;
+        if (in_episode_) EndEpisode();
+        StartEpisode(ep);
+      } else if (in_episode_ && ep.episode_id == episode_.episode_id) {
+        Release();
+        EndEpisode();
+        episodes_done_ = static_cast<int>(ep.episode_id) + 1;
+        PublishStats();
+        done = episodes_done_ >= sc_.system.episodes;
+      }
+      idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
+    }
+    if (done) {
+      code = 0;
+      break;
+    }
+    if (Clock::now() > idle_deadline) {
+      spdlog::error("channel: no episode activity for too long; is datri-target running?");
+      code = 1;
+      break;
+    }
+    TakeInputs();
+    Release();
+    if (Clock::now() >= next_stats) {
+      PublishStats();
+      next_stats = Clock::now() + std::chrono::milliseconds(500);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(250));
+  }
+  WriteReport();
+  spdlog::info("channel: added latency p50 {:.3f} ms p99 {:.3f} ms (wall, {} releases); {} rejected",
+               Pct(added_latency_ns_, 50) * 1e-6, Pct(added_latency_ns_, 99) * 1e-6,
+               added_latency_ns_.size(), rejected_);
+  return code;
+}
+
+}  // namespace datri::channel

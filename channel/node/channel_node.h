@@ -1,0 +1,84 @@
+// datri-channel: the network emulator of `network: emulated`.
+//
+// Topics
+//   reads   datri/episode                 episode start (seed, level, clock) / end
+//   reads   datri/agent_state             raw state of every agent, every step
+//   reads   datri/detection               raw detection of every agent, every step
+//   writes  datri/link/agent_state        noisy path, per ordered link j -> dst (dst: agent
+//   writes  datri/link/detection          ids and the estimator's id), original headers kept
+//   writes  datri/link_clean/agent_state  clean path of the same packets (privileged reward)
+//   writes  datri/link_clean/detection
+//   writes  datri/channel_stats           per link, every 0.5 s wall: sent (transmitted),
+//                                         dropped (loss + overflow), delivered, latency
+//                                         p50/p99 and mean AoI in SIMULATED ns
+//
+// Per link a channel::DelayStream (inter-agent profile) on simulated time of the episode (see
+// deploy/launcher/scenario.h); the AgentState and Detection of one step are paired into an
+// AgentRecord, made noisy once per source and step (AddRecordNoise, s_noise from the level) and
+// offered to every outgoing link of the source. A 0.5 ms timer loop releases due packets.
+// Added latency = wall release time - scheduled release time; p50/p99 are logged at exit and
+// written to <output>/channel.json with the per-link totals.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "agents/core/base/rng.h"
+#include "channel/core/delay_stream.h"
+#include "channel/core/dual_path.h"
+#include "deploy/launcher/node_support.h"
+
+namespace datri::channel {
+
+class ChannelNode {
+ public:
+  ChannelNode(const deploy::Scenario& scenario, bus::Bus& bus);
+  int Run();
+
+ private:
+  struct Packet {
+    CleanNoisy<agents::AgentRecord> rec;
+    bus::AgentState state;
+    bus::Detection det;
+  };
+  using Stream = DelayStream<Packet, 32>;
+  struct Link {
+    std::uint32_t src = 0, dst = 0;
+    std::unique_ptr<Stream> stream;
+    StreamCounters total{};  // over finished episodes
+    std::vector<double> latency_s;  // release - generation [simulated s], delivered packets
+    double aoi_sum = 0.0;
+    std::uint64_t aoi_n = 0;
+  };
+
+  void AddLink(std::uint32_t src, std::uint32_t dst);
+  void StartEpisode(const bus::Episode& ep);
+  void EndEpisode();
+  void TakeInputs();
+  void Release();
+  void PublishStats();
+  void WriteReport() const;
+
+  const deploy::Scenario& sc_;
+  const int n_;
+  bus::TopicSubscriber<bus::Episode> episode_sub_;
+  bus::TopicSubscriber<bus::AgentState> state_sub_;
+  bus::TopicSubscriber<bus::Detection> det_sub_;
+  bus::TopicPublisher<bus::LinkAgentState> link_state_pub_, clean_state_pub_;
+  bus::TopicPublisher<bus::LinkDetection> link_det_pub_, clean_det_pub_;
+  bus::TopicPublisher<bus::ChannelStats> stats_pub_;
+  std::vector<Link> links_;  // links_[src * (n_) + k], k over the n_ - 1 agents + estimator
+  bool in_episode_ = false;
+  bus::Episode episode_{};
+  deploy::SimClock clock_;
+  Rng noise_rng_;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, bus::AgentState> pend_state_;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, bus::Detection> pend_det_;
+  std::vector<double> added_latency_ns_;
+  std::uint64_t rejected_ = 0, stats_seq_ = 0;
+  int episodes_done_ = 0;
+};
+
+}  // namespace datri::channel

@@ -1,0 +1,14 @@
+// datri-channel: per-link delay, loss and noise emulation (see channel_node.h).
+#include "channel/node/channel_node.h"
+
+int main(int argc, char** argv) {
+  CLI::App app("datri-channel: emulated network between agents and the estimator", "datri-channel");
+  datri::deploy::NodeArgs args;
+  datri::deploy::AddNodeOptions(app, args);
+  return datri::deploy::RunNode(argc, argv, app, args, [&] {
+    const auto scenario = datri::deploy::LoadScenario(args.scenario, args.overrides);
+    auto bus = datri::deploy::MakeNodeBus(scenario, "channel");
+    datri::channel::ChannelNode node(scenario, *bus);
+    return node.Run();
+  });
+}

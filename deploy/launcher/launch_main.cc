@@ -1,0 +1,31 @@
+// datri-launch <scenario>: runs a whole scenario on this host (see launcher.h).
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "deploy/launcher/launcher.h"
+#include "deploy/launcher/node_support.h"
+
+int main(int argc, char** argv) {
+  CLI::App app("datri-launch: start every process of a scenario, show progress, write a report",
+               "datri-launch");
+  datri::deploy::LaunchOptions o;
+  app.add_option("scenario", o.scenario, "scenario YAML file")->required();
+  app.add_option("--set", o.overrides, "override a scenario field: key.path=value (repeatable)");
+  app.add_option("--bin-dir", o.bin_dir, "folder of the datri-* binaries");
+  app.add_option("--dds", o.dds, "DDS vendor of every process: fastdds | cyclonedds");
+  app.add_option("--report", o.report_dir, "report folder (default <system.output>/report)");
+  app.add_option("--log-level", o.log_level, "log level of the processes");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    spdlog::set_default_logger(spdlog::stderr_color_mt("datri-launch"));
+    datri::deploy::InstallStopHandler();
+    return datri::deploy::Launch(o, std::filesystem::read_symlink("/proc/self/exe").string());
+  } catch (const std::exception& e) {
+    std::cerr << "datri-launch: error: " << e.what() << "\n";
+    return 1;
+  }
+}

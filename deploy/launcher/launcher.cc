@@ -1,0 +1,260 @@
+#include "deploy/launcher/launcher.h"
+
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "deploy/launcher/node_support.h"
+
+namespace datri::deploy {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string FindBinary(const std::string& name, const LaunchOptions& o, const std::string& self) {
+  std::vector<fs::path> dirs;
+  if (!o.bin_dir.empty()) dirs.push_back(o.bin_dir);
+  const fs::path here = fs::path(self).parent_path();
+  dirs.push_back(here);
+  const fs::path root = here.parent_path().parent_path();  // <build>/deploy/launcher -> <build>
+  for (const char* sub : {"agents/node", "target/node", "channel/node", "estimator/node", "trainer/node"})
+    dirs.push_back(root / sub);
+  for (const auto& d : dirs)
+    if (fs::exists(d / name)) return (d / name).string();
+  throw std::runtime_error("cannot find " + name + " (looked next to datri-launch and in the build tree; use --bin-dir)");
+}
+
+std::string Describe(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("signal ") + strsignal(WTERMSIG(status));
+  return "status " + std::to_string(status);
+}
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+}  // namespace
+
+int Launch(const LaunchOptions& o, const std::string& self_path) {
+  std::vector<std::string> overrides = o.overrides;
+  Scenario sc = LoadScenario(o.scenario, overrides);
+  if (!o.dds.empty()) {
+    overrides.push_back("system.dds=" + o.dds);
+    overrides.push_back("system.dds_override={}");
+    sc = LoadScenario(o.scenario, overrides);
+  }
+  const fs::path out = sc.system.output;
+  const fs::path report = o.report_dir.empty() ? out / "report" : fs::path(o.report_dir);
+  fs::create_directories(out);
+  fs::remove(out / "metrics.json");
+  fs::remove(out / "channel.json");
+
+  std::vector<Child> children;
+  auto add = [&](const std::string& name, const std::string& bin, std::vector<std::string> extra) {
+    Child c;
+    c.name = name;
+    c.dds = sc.DdsFor(name);
+    c.argv = {FindBinary(bin, o, self_path), "--scenario", o.scenario, "--log-level", o.log_level};
+    for (const auto& s : overrides) {
+      c.argv.push_back("--set");
+      c.argv.push_back(s);
+    }
+    for (auto& e : extra) c.argv.push_back(e);
+    children.push_back(std::move(c));
+  };
+  add("estimator", "datri-estimator", {});
+  if (sc.system.network == Network::kEmulated) add("channel", "datri-channel", {});
+  for (int i = 0; i < sc.env.num_agents; ++i)
+    add("agent_" + std::to_string(i), "datri-agent", {"--id", std::to_string(i)});
+  add("target", "datri-target", {});
+
+  // The launcher's own bus for progress (before the children, so it sees every episode).
+  auto bus = MakeNodeBus(sc, "launcher");
+  auto ep_sub = bus->Subscriber<bus::Episode>(bus::kTopicEpisode);
+  auto est_sub = bus->Subscriber<bus::TargetEstimate>(bus::kTopicTargetEstimate);
+  auto truth_sub = bus->Subscriber<bus::TargetState>(bus::kTopicTargetState);
+  auto stats_sub = bus->Subscriber<bus::ChannelStats>(bus::kTopicChannelStats);
+
+  for (Child& c : children) {
+    std::vector<char*> argv;
+    for (auto& a : c.argv) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      setenv("DATRI_DDS", c.dds.c_str(), 1);
+      setenv("DATRI_DDS_DOMAIN", std::to_string(sc.system.domain_id).c_str(), 1);
+      execv(argv[0], argv.data());
+      std::perror("execv");
+      _exit(127);
+    }
+    c.pid = pid;
+    spdlog::info("started {} (pid {}, {})", c.name, pid, c.dds);
+  }
+
+  const bool tty = isatty(STDERR_FILENO);
+  std::map<std::uint32_t, std::array<double, 3>> truth;  // step -> p_WT (current episode)
+  std::uint32_t episode = 0;
+  bool seen_episode = false;
+  double sq = 0.0;
+  long valid = 0, total = 0;
+  double aoi_sum = 0.0;
+  long aoi_n = 0;
+  std::map<std::string, bus::ChannelStats> stats;
+  auto last_print = Clock::now();
+  bool stopping = false;
+  auto stop_deadline = Clock::time_point::max();
+  std::vector<std::string> failures;
+
+  auto terminate_all = [&](const char* why) {
+    if (stopping) return;
+    stopping = true;
+    spdlog::warn("stopping all processes: {}", why);
+    for (Child& c : children)
+      if (!c.exited) kill(c.pid, SIGTERM);
+    stop_deadline = Clock::now() + std::chrono::seconds(5);
+  };
+
+  while (true) {
+    bool all_done = true;
+    for (Child& c : children) {
+      if (c.exited) continue;
+      int status = 0;
+      const pid_t r = waitpid(c.pid, &status, WNOHANG);
+      if (r == c.pid) {
+        c.exited = true;
+        c.status = status;
+        const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        const bool stopped_by_us = stopping && WIFEXITED(status) && WEXITSTATUS(status) == 130;
+        if (!ok && !stopped_by_us) {
+          failures.push_back(c.name + " (" + Describe(status) + ")");
+          spdlog::error("{} failed: {}", c.name, Describe(status));
+          terminate_all("a process failed");
+        }
+      } else {
+        all_done = false;
+      }
+    }
+    if (all_done) break;
+    if (StopRequested()) terminate_all("interrupted");
+    if (stopping && Clock::now() > stop_deadline) {
+      for (Child& c : children)
+        if (!c.exited) kill(c.pid, SIGKILL);
+      stop_deadline = Clock::time_point::max();
+    }
+    for (const auto& e : ep_sub.Take()) {
+      if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart) && (!seen_episode || e.episode_id != episode)) {
+        episode = e.episode_id;
+        seen_episode = true;
+        truth.clear();
+      }
+    }
+    for (const auto& t : truth_sub.Take())
+      if (t.episode_id == episode) truth[t.step] = t.p_W;
+    for (const auto& e : est_sub.Take()) {
+      if (e.episode_id != episode) continue;
+      ++total;
+      auto it = truth.find(e.step);
+      if (e.valid && it != truth.end()) {
+        ++valid;
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += (e.p_W[k] - it->second[k]) * (e.p_W[k] - it->second[k]);
+        sq += d2;
+      }
+      for (auto a : e.aoi_ns)
+        if (a >= 0) {
+          aoi_sum += a * 1e-9 * sc.system.time_scale;
+          ++aoi_n;
+        }
+    }
+    while (truth.size() > 4096) truth.erase(truth.begin());
+    for (const auto& s : stats_sub.Take()) stats[s.link] = s;
+    if (Clock::now() - last_print > std::chrono::milliseconds(tty ? 250 : 5000)) {
+      last_print = Clock::now();
+      char line[256];
+      std::snprintf(line, sizeof line, "episode %u/%d  rmse %.3f m  valid %.1f%%  mean AoI %.0f ms",
+                    seen_episode ? episode + 1 : 0, sc.system.episodes, valid ? std::sqrt(sq / valid) : 0.0,
+                    total ? 100.0 * valid / total : 0.0, aoi_n ? 1e3 * aoi_sum / aoi_n : 0.0);
+      if (tty) std::fprintf(stderr, "\r\033[K%s", line);
+      else spdlog::info("{}", line);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (tty) std::fprintf(stderr, "\n");
+
+  // Report.
+  fs::create_directories(report);
+  nlohmann::json j;
+  j["scenario"] = o.scenario;
+  j["env"] = trainer::SummarizeEnvConfig(sc.env);
+  j["metrics"] = ReadJson(out / "metrics.json");
+  j["channel"] = ReadJson(out / "channel.json");
+  for (const Child& c : children)
+    j["processes"].push_back({{"name", c.name}, {"dds", c.dds}, {"status", Describe(c.status)}});
+  j["failures"] = failures;
+  std::ofstream(report / "report.json") << j.dump(2) << "\n";
+  std::ofstream md(report / "report.md");
+  md << "# datri run: " << o.scenario << "\n\n" << trainer::SummarizeEnvConfig(sc.env) << "\n\n";
+  if (j["metrics"].is_object()) {
+    const auto& a = j["metrics"]["aggregate"];
+    char row[512];
+    std::snprintf(row, sizeof row, "| %s | %.3f ± %.3f | %.1f | %.1f | %.1f | %.3f | %.1f | %d |\n",
+                  sc.Scripted() ? "scripted" : sc.PolicyPath().c_str(),
+                  a["rmse_m"]["mean"].get<double>(), a["rmse_m"]["std"].get<double>(),
+                  a["tri_valid_pct"]["mean"].get<double>(), a["visibility_pct"]["mean"].get<double>(),
+                  a["convergence_steps"]["mean"].get<double>(), a["collisions_pct"]["mean"].get<double>(),
+                  a["track_loss"]["mean"].get<double>(), a["episodes"].get<int>());
+    md << "| policy | RMSE (m) | Tri valid % | Visibility % | Conv. steps | Coll. % | Track loss | episodes |\n"
+       << "|---|---|---|---|---|---|---|---|\n" << row << "\n";
+  } else {
+    md << "No metrics (the estimator did not finish).\n\n";
+  }
+  if (j["channel"].is_object()) {
+    md << "Channel added latency (wall): p50 " << j["channel"]["added_latency_wall_ms"]["p50"].get<double>()
+       << " ms, p99 " << j["channel"]["added_latency_wall_ms"]["p99"].get<double>() << " ms\n\n"
+       << "| link | sent | dropped | delivered | latency p50 (ms) | p99 (ms) | mean AoI (ms) |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& l : j["channel"]["links"]) {
+      char row[256];
+      std::snprintf(row, sizeof row, "| %d->%d | %lu | %lu | %lu | %.1f | %.1f | %.1f |\n", l["src"].get<int>(),
+                    l["dst"].get<int>(), l["sent"].get<unsigned long>(),
+                    l["dropped_loss"].get<unsigned long>() + l["dropped_overflow"].get<unsigned long>(),
+                    l["delivered"].get<unsigned long>(), l["latency_p50_ms"].get<double>(),
+                    l["latency_p99_ms"].get<double>(), l["mean_aoi_ms"].get<double>());
+      md << row;
+    }
+  }
+  for (const auto& f : failures) md << "\nFAILED: " << f << "\n";
+  md.close();
+  spdlog::info("report: {}", (report / "report.md").string());
+  if (!failures.empty()) {
+    for (const auto& f : failures) spdlog::error("process failed: {}", f);
+    return 1;
+  }
+  if (StopRequested()) return 130;
+  if (!j["metrics"].is_object()) {
+    spdlog::error("no metrics were written");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace datri::deploy

@@ -1,0 +1,38 @@
+// datri-launch: starts every process of a scenario on this host, shows progress, stops them
+// cleanly, writes a report.
+//
+// Topics (read only, for the progress display)
+//   reads   datri/episode, datri/target_estimate, datri/target_state, datri/channel_stats
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <sys/types.h>
+
+#include "deploy/launcher/scenario.h"
+
+namespace datri::deploy {
+
+struct LaunchOptions {
+  std::string scenario;
+  std::vector<std::string> overrides;  // --set key=value, passed to every process
+  std::string bin_dir;                 // "" = the folder of datri-launch, then the build tree
+  std::string dds;                     // "" = the scenario's per-process vendors
+  std::string report_dir;              // "" = <system.output>/report
+  std::string log_level = "info";
+};
+
+struct Child {
+  std::string name;
+  std::vector<std::string> argv;
+  std::string dds;
+  pid_t pid = -1;
+  bool exited = false;
+  int status = 0;  // waitpid status
+};
+
+// Runs the scenario; returns the exit code (0 when every process exited 0).
+int Launch(const LaunchOptions& options, const std::string& self_path);
+
+}  // namespace datri::deploy

@@ -1,0 +1,197 @@
+#include "deploy/launcher/node_support.h"
+
+#include <csignal>
+#include <cmath>
+#include <iostream>
+#include <thread>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "agents/core/base/config_error.h"
+
+#include "agents/core/frames.h"
+#include "trainer/core/env/spawn.h"
+
+namespace datri::deploy {
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop.store(true); }
+}  // namespace
+
+void InstallStopHandler() {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+}
+bool StopRequested() { return g_stop.load(); }
+
+bool SleepUntil(std::chrono::steady_clock::time_point t) {
+  while (!StopRequested()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= t) return true;
+    std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(t - now, std::chrono::milliseconds(50)));
+  }
+  return false;
+}
+
+trainer::CurriculumLevels PinnedLevels(double level) {
+  trainer::CurriculumLevels l{};
+  l.fill(level);
+  return l;
+}
+
+void SpawnFromSeed(const trainer::EnvConfig& env, std::uint64_t seed, double level,
+                   target::TargetMotion& target, agents::AgentState* agents,
+                   agents::DynamicsParams* dynamics) {
+  Rng rng = trainer::EpisodeRng(seed, 0);
+  trainer::SpawnEpisode(env, PinnedLevels(level), rng, target, agents, dynamics);
+}
+
+std::unique_ptr<bus::Bus> MakeNodeBus(const Scenario& s, const std::string& process) {
+  bus::BusOptions base;
+  base.backend = bus::ParseBackend(s.DdsFor(process));
+  base.domain_id = static_cast<std::uint32_t>(s.system.domain_id);
+  bus::BusOptions o = bus::BusOptionsFromEnv(base);
+  if (o.backend == bus::Backend::kInproc)
+    throw ConfigError("DATRI_DDS", "inproc cannot cross processes; use fastdds or cyclonedds");
+  spdlog::info("{}: DDS {} domain {}", process, bus::BackendName(o.backend), o.domain_id);
+  return bus::MakeBus(o);
+}
+
+bus::AgentState AgentStateMsg(const agents::AgentState& s) {
+  bus::AgentState m;
+  for (int k = 0; k < 3; ++k) {
+    m.p_W[k] = s.p_W[k];
+    m.v_W[k] = s.v_W[k];
+    m.omega_B[k] = s.omega_B[k];
+  }
+  m.q_WB = {s.q_WB.w(), s.q_WB.x(), s.q_WB.y(), s.q_WB.z()};
+  m.pan = s.pan;
+  m.tilt = s.tilt;
+  m.zoom = s.zoom;
+  return m;
+}
+
+agents::AgentState AgentStateFromMsg(const bus::AgentState& m) {
+  agents::AgentState s;
+  s.p_W = {m.p_W[0], m.p_W[1], m.p_W[2]};
+  s.v_W = {m.v_W[0], m.v_W[1], m.v_W[2]};
+  s.q_WB = Eigen::Quaterniond(m.q_WB[0], m.q_WB[1], m.q_WB[2], m.q_WB[3]);
+  s.omega_B = {m.omega_B[0], m.omega_B[1], m.omega_B[2]};
+  s.pan = m.pan;
+  s.tilt = m.tilt;
+  s.zoom = m.zoom;
+  return s;
+}
+
+bus::Detection DetectionMsg(const agents::Detection& d, const agents::CameraPose& pose,
+                            const agents::Intrinsics& intr) {
+  bus::Detection m;
+  m.valid = d.valid;
+  m.u = d.u;
+  m.v = d.v;
+  m.w_px = d.w_px;
+  m.h_px = d.h_px;
+  for (int k = 0; k < 3; ++k) m.p_WC[k] = pose.p_WC[k];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.R_WC[r * 3 + c] = pose.R_WC(r, c);
+  m.fx = intr.fx;
+  m.fy = intr.fy;
+  m.cx = intr.cx;
+  m.cy = intr.cy;
+  return m;
+}
+
+agents::AgentRecord RecordFromMessages(const bus::AgentState& s, const bus::Detection& d) {
+  // Same fields as agents::MakeRecord(state, detection).
+  agents::AgentRecord r;
+  for (int k = 0; k < 3; ++k) {
+    r.p_W[k] = s.p_W[k];
+    r.v_W[k] = s.v_W[k];
+  }
+  r.yaw = agents::YawFromQuat(Eigen::Quaterniond(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]));
+  r.yaw_rate = s.omega_B[2];
+  r.pan = s.pan;
+  r.tilt = s.tilt;
+  r.zoom = s.zoom;
+  r.det_valid = d.valid ? 1.0 : 0.0;
+  r.u = d.valid ? d.u : 0.0;
+  r.v = d.valid ? d.v : 0.0;
+  r.box_px = d.valid ? d.w_px : 0.0;
+  return r;
+}
+
+void WriteRecord(const agents::AgentRecord& r, const agents::CameraConfig& camera,
+                 bus::AgentState& s, bus::Detection& d) {
+  for (int k = 0; k < 3; ++k) {
+    s.p_W[k] = r.p_W[k];
+    s.v_W[k] = r.v_W[k];
+    d.p_WC[k] = r.p_W[k];
+  }
+  const Eigen::Quaterniond q = agents::QuatFromYaw(r.yaw);
+  s.q_WB = {q.w(), q.x(), q.y(), q.z()};
+  s.omega_B = {0.0, 0.0, r.yaw_rate};
+  s.pan = r.pan;
+  s.tilt = r.tilt;
+  s.zoom = r.zoom;
+  const Eigen::Matrix3d R = agents::RWCFromYawPanTilt(r.yaw, r.pan, r.tilt);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) d.R_WC[a * 3 + b] = R(a, b);
+  const agents::Intrinsics k = agents::IntrinsicsAtZoom(camera, r.zoom);
+  d.fx = k.fx;
+  d.fy = k.fy;
+  d.cx = k.cx;
+  d.cy = k.cy;
+  d.valid = r.det_valid > 0.5;
+  d.u = r.u;
+  d.v = r.v;
+  d.w_px = d.h_px = r.box_px;
+}
+
+namespace {
+template <class A>
+bool AllFinite(const A& a) {
+  for (double x : a)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+}  // namespace
+
+bool Finite(const bus::AgentState& m) {
+  return AllFinite(m.p_W) && AllFinite(m.v_W) && AllFinite(m.q_WB) && AllFinite(m.omega_B) &&
+         std::isfinite(m.pan) && std::isfinite(m.tilt) && std::isfinite(m.zoom) && m.zoom >= 1.0 - 1e-9;
+}
+bool Finite(const bus::Detection& m) {
+  return AllFinite(m.p_WC) && AllFinite(m.R_WC) && std::isfinite(m.u) && std::isfinite(m.v) &&
+         std::isfinite(m.w_px) && std::isfinite(m.h_px) && std::isfinite(m.fx) &&
+         std::isfinite(m.fy) && std::isfinite(m.cx) && std::isfinite(m.cy);
+}
+bool Finite(const bus::TargetState& m) { return AllFinite(m.p_W) && AllFinite(m.v_W); }
+
+void AddNodeOptions(CLI::App& app, NodeArgs& args) {
+  app.add_option("--scenario", args.scenario, "scenario YAML file")->required();
+  app.add_option("--set", args.overrides, "override a scenario field: key.path=value (repeatable)");
+  app.add_option("--log-level", args.log_level, "trace|debug|info|warn|error");
+}
+
+int RunNode(int argc, char** argv, CLI::App& app, const NodeArgs& args,
+            const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    spdlog::set_default_logger(spdlog::stderr_color_mt(app.get_name()));
+    spdlog::set_level(spdlog::level::from_str(args.log_level));
+    spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+    InstallStopHandler();
+    return body();
+  } catch (const std::exception& e) {
+    std::cerr << app.get_name() << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace datri::deploy

@@ -1,0 +1,96 @@
+// What every datri process shares: the scenario and bus setup, the wall/simulated clock mapping,
+// conversions between wire messages and core structs, input checks and the main() wrapper.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "agents/core/agent_state.h"
+#include "agents/core/camera.h"
+#include "agents/core/detection.h"
+#include "agents/core/dynamics.h"
+#include "agents/core/record.h"
+#include "deploy/launcher/scenario.h"
+#include "idl/bus.h"
+#include "target/core/target_motion.h"
+#include "trainer/core/env/curriculum.h"
+
+namespace datri::deploy {
+
+// ---- Clocks (see scenario.h: simulated time = wall time since the episode start x time_scale).
+inline std::int64_t WallNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+struct SimClock {
+  std::int64_t start_ns = 0;  // episode start, wall clock
+  double scale = 1.0;         // time_scale
+  double Sim(std::int64_t wall_ns) const { return (wall_ns - start_ns) * 1e-9 * scale; }
+  std::int64_t Wall(double sim_s) const {
+    return start_ns + static_cast<std::int64_t>(sim_s / scale * 1e9);
+  }
+  double Now() const { return Sim(WallNowNs()); }
+};
+
+// AoI in simulated seconds of a record generated at gen_ns, seen at now_ns.
+inline double AoiS(std::int64_t now_ns, std::int64_t gen_ns, double scale) {
+  const double a = (now_ns - gen_ns) * 1e-9 * scale;
+  return a > 0.0 ? a : 0.0;
+}
+
+// Sleeps until a steady-clock deadline or a stop request (returns false on stop).
+bool SleepUntil(std::chrono::steady_clock::time_point t);
+
+// ---- Stop handling: SIGINT/SIGTERM set a flag the node loops poll.
+void InstallStopHandler();
+bool StopRequested();
+
+// ---- Curriculum and spawn.
+trainer::CurriculumLevels PinnedLevels(double level);
+// Initial conditions of an episode from its seed (identical in every process).
+void SpawnFromSeed(const trainer::EnvConfig& env, std::uint64_t seed, double level,
+                   target::TargetMotion& target, agents::AgentState* agents,
+                   agents::DynamicsParams* dynamics);
+
+// ---- Bus.
+// The bus of one process: vendor from the scenario (per-process override), domain from the
+// scenario, then DATRI_DDS / DATRI_DDS_DOMAIN / ... from the environment take precedence.
+std::unique_ptr<bus::Bus> MakeNodeBus(const Scenario& s, const std::string& process);
+
+// ---- Conversions.
+bus::AgentState AgentStateMsg(const agents::AgentState& s);
+agents::AgentState AgentStateFromMsg(const bus::AgentState& m);
+bus::Detection DetectionMsg(const agents::Detection& d, const agents::CameraPose& pose,
+                            const agents::Intrinsics& intr);
+// The shared record of a state and a detection message (the inverse of WriteRecord).
+agents::AgentRecord RecordFromMessages(const bus::AgentState& s, const bus::Detection& d);
+// Writes a (noisy) record back into the fields of the messages (headers untouched).
+void WriteRecord(const agents::AgentRecord& r, const agents::CameraConfig& camera,
+                 bus::AgentState& s, bus::Detection& d);
+
+// ---- Input checks (bad messages are rejected and counted by the nodes).
+bool Finite(const bus::AgentState& m);
+bool Finite(const bus::Detection& m);
+bool Finite(const bus::TargetState& m);
+
+// ---- main() support.
+struct NodeArgs {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string log_level = "info";
+};
+void AddNodeOptions(CLI::App& app, NodeArgs& args);
+// Parses, sets up logging, runs body; exceptions become a message and exit code 1.
+int RunNode(int argc, char** argv, CLI::App& app, const NodeArgs& args,
+            const std::function<int()>& body);
+
+}  // namespace datri::deploy

@@ -1,0 +1,149 @@
+#include "deploy/launcher/scenario.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include "agents/core/base/config_error.h"
+#include "agents/core/base/rng.h"
+#include "agents/core/base/yaml_util.h"
+
+namespace datri::deploy {
+
+std::string Scenario::PolicyPath() const {
+  if (Scripted()) return system.policy;
+  std::filesystem::path p(system.policy);
+  if (p.is_absolute() || file.empty() || std::filesystem::exists(p)) return p.string();
+  return (std::filesystem::path(file).parent_path() / p).string();
+}
+
+std::string Scenario::DdsFor(const std::string& process) const {
+  auto it = system.dds_override.find(process);
+  return it != system.dds_override.end() ? it->second : system.dds;
+}
+
+namespace {
+void CheckVendor(const std::string& v, const std::string& field) {
+  if (v != "fastdds" && v != "cyclonedds") {
+    if (v == "inproc")
+      throw ConfigError(field, "inproc cannot cross processes; use fastdds or cyclonedds");
+    throw ConfigError(field, "expected fastdds or cyclonedds, got '" + v + "'");
+  }
+}
+}  // namespace
+
+void Validate(const SystemConfig& s, std::string_view path) {
+  const std::string p(path);
+  CheckVendor(s.dds, JoinPath(p, "dds"));
+  for (const auto& [k, v] : s.dds_override) {
+    const std::string field = JoinPath(JoinPath(p, "dds_override"), k);
+    const bool known = k == "target" || k == "channel" || k == "estimator" || k == "launcher" ||
+                       k == "trainer" || (k.rfind("agent_", 0) == 0 && k.size() > 6);
+    if (!known) throw ConfigError(field, "unknown process (target, channel, estimator, launcher, agent_<i>)");
+    CheckVendor(v, field);
+  }
+  CheckRange(JoinPath(p, "domain_id"), s.domain_id, 0, 232);
+  if (s.policy.empty()) throw ConfigError(JoinPath(p, "policy"), "must be 'scripted' or a file");
+  CheckRange(JoinPath(p, "episodes"), s.episodes, 1, 100000);
+  if (s.episode_s >= 0.0) CheckRange(JoinPath(p, "episode_s"), s.episode_s, 1e-3, 3600.0);
+  CheckRange(JoinPath(p, "time_scale"), s.time_scale, 0.05, 100.0);
+  if (s.output.empty()) throw ConfigError(JoinPath(p, "output"), "must not be empty");
+  CheckRange(JoinPath(p, "estimator_id"), s.estimator_id, 64, 2147483647);
+  CheckRange(JoinPath(p, "curriculum_level"), s.curriculum_level, 0.0, 1.0);
+  CheckRange(JoinPath(p, "settle_s"), s.settle_s, 0.01, 600.0);
+}
+
+SystemConfig LoadSystemConfig(const YAML::Node& node, std::string_view path) {
+  SystemConfig s;
+  if (!node) return s;
+  RejectUnknownKeys(node, path,
+                    {"network", "dds", "dds_override", "domain_id", "policy", "episodes",
+                     "episode_s", "time_scale", "online_training", "output", "estimator_id",
+                     "deterministic", "seed", "curriculum_level", "settle_s"});
+  std::string network = "emulated";
+  ReadField(node, "network", path, network);
+  if (network == "emulated") s.network = Network::kEmulated;
+  else if (network == "direct") s.network = Network::kDirect;
+  else throw ConfigError(JoinPath(path, "network"), "expected emulated or direct, got '" + network + "'");
+  ReadField(node, "dds", path, s.dds);
+  if (const YAML::Node o = node["dds_override"]) {
+    const std::string op = JoinPath(path, "dds_override");
+    if (!o.IsMap()) throw ConfigError(op, "expected a mapping process: vendor");
+    for (const auto& kv : o) {
+      const std::string k = kv.first.as<std::string>();
+      if (!kv.second.IsScalar()) throw ConfigError(JoinPath(op, k), "expected a vendor name");
+      s.dds_override[k] = kv.second.as<std::string>();
+    }
+  }
+  ReadField(node, "domain_id", path, s.domain_id);
+  ReadField(node, "policy", path, s.policy);
+  ReadField(node, "episodes", path, s.episodes);
+  ReadField(node, "episode_s", path, s.episode_s);
+  ReadField(node, "time_scale", path, s.time_scale);
+  ReadField(node, "online_training", path, s.online_training);
+  ReadField(node, "output", path, s.output);
+  ReadField(node, "estimator_id", path, s.estimator_id);
+  ReadField(node, "deterministic", path, s.deterministic);
+  ReadField(node, "seed", path, s.seed);
+  ReadField(node, "curriculum_level", path, s.curriculum_level);
+  ReadField(node, "settle_s", path, s.settle_s);
+  Validate(s, path);
+  return s;
+}
+
+void ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError(o, "override must be key.path=value");
+    const std::string key = o.substr(0, eq);
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(key, std::string("cannot parse override value: ") + e.what());
+    }
+    std::vector<std::string> parts;
+    std::stringstream ss(key);
+    for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+    // Walk with explicit node copies (yaml-cpp nodes are references into the document).
+    std::vector<YAML::Node> chain{root};
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      YAML::Node next = chain.back()[parts[i]];
+      if (!next || next.IsNull()) {
+        chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        next = chain.back()[parts[i]];
+      }
+      if (!next.IsMap()) throw ConfigError(key, "'" + parts[i] + "' is not a mapping");
+      chain.push_back(next);
+    }
+    chain.back()[parts.back()] = value;
+  }
+}
+
+Scenario ScenarioFromYaml(YAML::Node root, const std::string& file) {
+  if (!root || !root.IsMap()) throw ConfigError("<root>", "scenario must be a mapping");
+  RejectUnknownKeys(root, "", {"env", "system"});
+  Scenario s;
+  s.file = file;
+  s.system = LoadSystemConfig(root["system"], "system");
+  YAML::Node env = root["env"] ? root["env"] : YAML::Node(YAML::NodeType::Map);
+  s.env = trainer::LoadEnvConfig(env, "env");
+  if (s.system.episode_s >= 0.0) s.env.episode_s = s.system.episode_s;
+  trainer::Validate(s.env);
+  return s;
+}
+
+Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("cannot read scenario '" + file + "': " + e.what());
+  }
+  ApplyOverrides(root, overrides);
+  return ScenarioFromYaml(root, file);
+}
+
+std::uint64_t EpisodeSeed(std::uint64_t base, std::uint64_t e) { return Rng::Derive(base, e)(); }
+
+}  // namespace datri::deploy

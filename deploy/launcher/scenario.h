@@ -1,0 +1,83 @@
+// A scenario file of the distributed system: the simulated world (`env:`, an EnvConfig loaded by
+// trainer::LoadEnvConfig) and how the processes run it (`system:`).
+//
+//   env:    { ... EnvConfig fields, see trainer/core/env/env_config.h ... }
+//   system:
+//     network: emulated        # emulated (datri-channel delays the links) | direct (raw topics)
+//     dds: fastdds             # fastdds | cyclonedds (inproc cannot cross processes: rejected)
+//     dds_override: {channel: cyclonedds, agent_1: cyclonedds}   # per process name
+//     domain_id: 17            # DDS domain, [0, 232]
+//     policy: scripted         # "scripted" or the path of a policy file (relative: to the file)
+//     episodes: 3              # number of episodes, [1, 100000]
+//     episode_s: 20            # optional override of env.episode_s [s], (0, 3600]
+//     time_scale: 4            # simulated seconds per wall second, [0.05, 100]
+//     online_training: false   # agents sample actions (and apply PolicyWeights) when true
+//     output: out/default      # folder for metrics and reports (relative: to the working dir)
+//     estimator_id: 100        # node id of the estimator as a link receiver, [64, 2^31)
+//     deterministic: true      # deterministic (mean) actions; false samples even offline
+//     seed: 1                  # base seed: episode e uses EpisodeSeed(seed, e)
+//     curriculum_level: 1.0    # pinned curriculum level of every dimension, [0, 1]
+//     settle_s: 10             # wall seconds the episode master waits for readiness, (0, 600]
+//
+// Process names (for dds_override and logs): target, channel, estimator, agent_<i>, launcher.
+//
+// Clocks. Every process stamps gen_time_ns with the wall clock (system_clock, ns since the
+// epoch). Simulated time of an episode is t_sim = (wall_ns - start_time_ns) * time_scale / 1e9
+// seconds, so step k is due at wall time start_time_ns + k * dt / time_scale. Every configured
+// delay (channel intervals and latencies) is in simulated seconds. AoI in simulated seconds is
+// (receiver wall_ns - gen_time_ns) * time_scale / 1e9. Times in ChannelStats are simulated ns.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "trainer/core/env/env_config.h"
+
+namespace datri::deploy {
+
+enum class Network { kEmulated, kDirect };
+
+struct SystemConfig {
+  Network network = Network::kEmulated;
+  std::string dds = "fastdds";
+  std::map<std::string, std::string> dds_override;
+  int domain_id = 0;
+  std::string policy = "scripted";
+  int episodes = 3;
+  double episode_s = -1.0;  // < 0: keep env.episode_s
+  double time_scale = 1.0;
+  bool online_training = false;
+  std::string output = "datri-out";
+  int estimator_id = 100;
+  bool deterministic = true;
+  std::uint64_t seed = 1;
+  double curriculum_level = 1.0;
+  double settle_s = 10.0;
+};
+
+struct Scenario {
+  std::string file;  // source path ("" when built in memory)
+  trainer::EnvConfig env;
+  SystemConfig system;
+  // Policy path resolved against the scenario file's folder ("scripted" kept as is).
+  std::string PolicyPath() const;
+  bool Scripted() const { return system.policy == "scripted"; }
+  // DDS vendor of a process (override, else system.dds).
+  std::string DdsFor(const std::string& process) const;
+  double StepWallS() const { return env.dt_s / system.time_scale; }
+};
+
+void Validate(const SystemConfig& s, std::string_view path = "system");
+SystemConfig LoadSystemConfig(const YAML::Node& node, std::string_view path = "system");
+// Applies "a.b.c=value" overrides (value parsed as YAML) to a document.
+void ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides);
+// Loads, applies overrides, validates. Throws ConfigError naming the field.
+Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides = {});
+Scenario ScenarioFromYaml(YAML::Node root, const std::string& file);
+
+// Seed of episode `e` (all processes derive the spawn generator from it).
+std::uint64_t EpisodeSeed(std::uint64_t base, std::uint64_t e);
+
+}  // namespace datri::deploy

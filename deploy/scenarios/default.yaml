@@ -1,0 +1,18 @@
+# The main scenario: 2 agents, emulated channel at the project defaults (inter-agent interval
+# U[33, 100] ms, lognormal latency mean 100 ms std 30 ms, drop 0.1), full curriculum level.
+env:
+  num_agents: 2
+  episode_s: 20.0
+system:
+  network: emulated
+  dds: fastdds
+  domain_id: 17
+  policy: scripted
+  episodes: 3
+  time_scale: 1.5
+  online_training: false
+  output: datri-out/default
+  estimator_id: 100
+  deterministic: true
+  seed: 1
+  curriculum_level: 1.0

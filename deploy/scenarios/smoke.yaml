@@ -1,0 +1,14 @@
+# Fast scenario for tests: 2 episodes of 5 s at four times real time.
+env:
+  num_agents: 2
+  episode_s: 5.0
+system:
+  network: emulated
+  dds: fastdds
+  domain_id: 41
+  policy: scripted
+  episodes: 2
+  time_scale: 4.0
+  output: datri-out/smoke
+  seed: 7
+  settle_s: 10

@@ -1,0 +1,280 @@
+#include "estimator/node/estimator_node.h"
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "agents/core/observation.h"
+#include "estimator/core/triangulation.h"
+
+namespace datri::estimator {
+
+using Clock = std::chrono::steady_clock;
+using trainer::CurriculumDim;
+
+EstimatorNode::EstimatorNode(const deploy::Scenario& scenario, bus::Bus& bus)
+    : sc_(scenario),
+      n_(scenario.env.num_agents),
+      episode_sub_(bus.Subscriber<bus::Episode>(bus::kTopicEpisode)),
+      target_sub_(bus.Subscriber<bus::TargetState>(bus::kTopicTargetState)),
+      state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
+      estimate_pub_(bus.Publisher<bus::TargetEstimate>(bus::kTopicTargetEstimate)) {
+  if (sc_.system.network == deploy::Network::kEmulated) {
+    link_state_sub_.emplace(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState));
+    link_det_sub_.emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkDetection));
+  } else {
+    det_sub_.emplace(bus.Subscriber<bus::Detection>(bus::kTopicDetection));
+  }
+}
+
+void EstimatorNode::StartEpisode(const bus::Episode& ep) {
+  episode_ = ep;
+  in_episode_ = true;
+  rng_ = Rng::Derive(ep.seed, 950);
+  held_ = {};
+  pend_state_.clear();
+  pend_det_.clear();
+  truth_.clear();
+  next_step_ = 1;
+  acc_ = EpisodeAccumulator{};
+}
+
+void EstimatorNode::TakeInputs() {
+  const std::uint32_t ep = episode_.episode_id;
+  auto bad = [&](std::uint32_t episode) {
+    if (in_episode_ && episode + 1 != ep && episode != ep) ++rejected_;
+  };
+  for (const auto& t : target_sub_.Take()) {
+    if (!in_episode_ || t.episode_id != ep || !deploy::Finite(t)) {
+      bad(t.episode_id);
+      continue;
+    }
+    if (t.step < next_step_ || t.step > episode_.steps) continue;
+    StepTruth& s = truth_[t.step];
+    s.has_target = true;
+    s.p_T = {t.p_W[0], t.p_W[1], t.p_W[2]};
+  }
+  const bool direct = det_sub_.has_value();
+  for (const auto& a : state_sub_.Take()) {
+    if (!in_episode_ || a.episode_id != ep || a.agent_id >= static_cast<std::uint32_t>(n_) ||
+        !deploy::Finite(a)) {
+      bad(a.episode_id);
+      continue;
+    }
+    if (direct) pend_state_[{a.agent_id, a.step}] = a;
+    if (a.step < next_step_ || a.step > episode_.steps) continue;
+    StepTruth& s = truth_[a.step];
+    if (s.have.empty()) {
+      s.have.assign(n_, false);
+      s.p.assign(n_, Eigen::Vector3d::Zero());
+    }
+    s.have[a.agent_id] = true;
+    s.p[a.agent_id] = {a.p_W[0], a.p_W[1], a.p_W[2]};
+  }
+  if (direct) {
+    for (const auto& d : det_sub_->Take()) {
+      if (!in_episode_ || d.episode_id != ep || d.agent_id >= static_cast<std::uint32_t>(n_) ||
+          !deploy::Finite(d)) {
+        bad(d.episode_id);
+        continue;
+      }
+      pend_det_[{d.agent_id, d.step}] = d;
+    }
+  } else {
+    const auto me = static_cast<std::uint32_t>(sc_.system.estimator_id);
+    for (const auto& l : link_state_sub_->Take()) {
+      if (l.dst_id != me) continue;
+      if (!in_episode_ || l.state.episode_id != ep || l.src_id >= static_cast<std::uint32_t>(n_) ||
+          l.src_id != l.state.agent_id || !deploy::Finite(l.state)) {
+        bad(l.state.episode_id);
+        continue;
+      }
+      pend_state_[{l.src_id, l.state.step}] = l.state;
+    }
+    for (const auto& l : link_det_sub_->Take()) {
+      if (l.dst_id != me) continue;
+      if (!in_episode_ || l.detection.episode_id != ep || l.src_id >= static_cast<std::uint32_t>(n_) ||
+          l.src_id != l.detection.agent_id || !deploy::Finite(l.detection)) {
+        bad(l.detection.episode_id);
+        continue;
+      }
+      pend_det_[{l.src_id, l.detection.step}] = l.detection;
+    }
+  }
+  const double s_noise = Level(deploy::PinnedLevels(episode_.curriculum_level), CurriculumDim::kObservationNoise);
+  const agents::RecordNoise noise =
+      agents::RecordNoiseFromSigmas(sc_.env.estimator.sigma, sc_.env.velocity_noise_mps);
+  for (auto it = pend_det_.begin(); it != pend_det_.end();) {
+    auto s = pend_state_.find(it->first);
+    if (s == pend_state_.end()) {
+      ++it;
+      continue;
+    }
+    agents::AgentRecord r = deploy::RecordFromMessages(s->second, it->second);
+    if (direct) {
+      agents::AgentRecord noisy;
+      agents::AddRecordNoise(r, noisy, noise, s_noise, rng_);
+      r = noisy;
+    }
+    Held& h = held_[it->first.first];
+    const std::int64_t gen = s->second.header.gen_time_ns;
+    if (!h.has || gen >= h.gen_ns) h = {r, true, gen};
+    pend_state_.erase(s);
+    it = pend_det_.erase(it);
+  }
+  if (pend_state_.size() > 512) pend_state_.clear();
+  if (pend_det_.size() > 512) pend_det_.clear();
+}
+
+void EstimatorNode::Score(std::uint32_t step, StepTruth& s) {
+  const std::int64_t now = deploy::WallNowNs();
+  std::array<CameraObservation, agents::kMaxAgents> cams;
+  int k = 0;
+  bus::TargetEstimate est;
+  est.aoi_ns.assign(static_cast<std::size_t>(n_), 0);
+  for (int i = 0; i < n_; ++i) {
+    const Held& h = held_[i];
+    est.aoi_ns[i] = h.has ? now - h.gen_ns : -1;
+    if (h.has && agents::HasDetection(h.rec))
+      cams[k++] = agents::CameraObservationFromRecord(h.rec, sc_.env.agent.camera);
+  }
+  const TriangulationResult r = Triangulate(std::span<const CameraObservation>(cams.data(), k),
+                                            sc_.env.estimator, CovarianceModel::kMultiSource);
+  int collisions = 0;
+  if (!s.have.empty())
+    for (int i = 0; i < n_; ++i)
+      for (int j = i + 1; j < n_; ++j)
+        if (s.have[i] && s.have[j] && (s.p[i] - s.p[j]).norm() < sc_.env.reward.d_min_m) ++collisions;
+  const double err = r.valid ? (r.p_WT - s.p_T).norm() : 0.0;
+  acc_.Add(r.valid, k >= 2, err, collisions);
+  est.header = {static_cast<std::uint32_t>(sc_.system.estimator_id), seq_++, now};
+  est.episode_id = episode_.episode_id;
+  est.step = step;
+  est.valid = r.valid;
+  est.reason = static_cast<std::uint8_t>(r.valid ? bus::EstimateReason::kValid
+                                          : k < 2 ? bus::EstimateReason::kTooFewRays
+                                                  : bus::EstimateReason::kUncertaintyTooHigh);
+  for (int c = 0; c < 3; ++c) est.p_W[c] = r.p_WT[c];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) est.cov[a * 3 + b] = r.cov(a, b);
+  est.sqrt_trace = r.valid ? r.sqrt_trace : 0.0;
+  estimate_pub_.Publish(est);
+}
+
+void EstimatorNode::ScoreReady(bool force_all, std::uint32_t up_to) {
+  while (next_step_ <= up_to) {
+    auto it = truth_.find(next_step_);
+    bool ready = it != truth_.end() && it->second.has_target;
+    if (ready && !force_all) {
+      bool all = !it->second.have.empty();
+      for (bool h : it->second.have) all = all && h;
+      // A step whose agent truth is incomplete is scored once later steps are in.
+      const auto later = truth_.find(next_step_ + 3);
+      ready = all || (later != truth_.end() && later->second.has_target);
+    }
+    if (!ready && !force_all) return;
+    if (it != truth_.end() && it->second.has_target) {
+      Score(next_step_, it->second);
+    } else {
+      StepTruth none;
+      ++rejected_;  // the step's truth never came: scored as invalid
+      acc_.Add(false, false, 0.0, 0);
+      (void)none;
+    }
+    if (it != truth_.end()) truth_.erase(it);
+    ++next_step_;
+  }
+}
+
+void EstimatorNode::FinishEpisode(std::uint32_t steps) {
+  const auto until = Clock::now() + std::chrono::milliseconds(300);
+  while (Clock::now() < until && next_step_ <= steps) {
+    TakeInputs();
+    ScoreReady(false, steps);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ScoreReady(true, steps);
+  const EpisodeMetrics m = acc_.EndEpisode();
+  agg_.Add(m);
+  episode_ids_.push_back(episode_.episode_id);
+  spdlog::info("estimator: episode {} steps {} rmse {:.3f} m valid {:.1f}% visible {:.1f}%",
+               episode_.episode_id, m.steps, m.rmse_m, m.tri_valid_pct, m.visibility_pct);
+  in_episode_ = false;
+}
+
+namespace {
+nlohmann::json ToJson(const MetricSummary& s) {
+  return {{"mean", s.mean}, {"std", s.std}, {"n_total", s.n_total}, {"n_kept", s.n_kept},
+          {"p_lo", s.p_lo}, {"p_hi", s.p_hi}};
+}
+}  // namespace
+
+void EstimatorNode::WriteMetrics() const {
+  nlohmann::json j;
+  j["episodes"] = nlohmann::json::array();
+  for (std::size_t e = 0; e < agg_.episodes().size(); ++e) {
+    const EpisodeMetrics& m = agg_.episodes()[e];
+    j["episodes"].push_back({{"episode_id", episode_ids_[e]}, {"steps", m.steps},
+                             {"valid_steps", m.valid_steps}, {"visible_steps", m.visible_steps},
+                             {"has_rmse", m.has_rmse}, {"rmse_m", m.rmse_m},
+                             {"tri_valid_pct", m.tri_valid_pct}, {"visibility_pct", m.visibility_pct},
+                             {"converged", m.converged}, {"convergence_steps", m.convergence_steps},
+                             {"collision_events", m.collision_events},
+                             {"collisions_pct", m.collisions_pct}, {"track_loss", m.track_loss}});
+  }
+  const AggregateMetrics a = agg_.Summarize();
+  j["aggregate"] = {{"episodes", a.episodes},
+                    {"rmse_m", ToJson(a.rmse_m)},
+                    {"tri_valid_pct", ToJson(a.tri_valid_pct)},
+                    {"visibility_pct", ToJson(a.visibility_pct)},
+                    {"convergence_steps", ToJson(a.convergence_steps)},
+                    {"collisions_pct", ToJson(a.collisions_pct)},
+                    {"track_loss", ToJson(a.track_loss)}};
+  j["rejected_inputs"] = rejected_;
+  j["env"] = trainer::SummarizeEnvConfig(sc_.env);
+  std::filesystem::create_directories(sc_.system.output);
+  std::ofstream(std::filesystem::path(sc_.system.output) / "metrics.json") << j.dump(2) << "\n";
+}
+
+int EstimatorNode::Run() {
+  auto idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
+  int code = 130;
+  while (!deploy::StopRequested()) {
+    bool done = false;
+    for (const auto& ep : episode_sub_.Take()) {
+      if (ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart)) {
+        if ((in_episode_ && ep.episode_id == episode_.episode_id) ||
+            static_cast<int>(ep.episode_id) < episodes_done_)
+          continue;
+        StartEpisode(ep);
+      } else if (in_episode_ && ep.episode_id == episode_.episode_id) {
+        FinishEpisode(ep.steps);
+        episodes_done_ = static_cast<int>(ep.episode_id) + 1;
+        done = episodes_done_ >= sc_.system.episodes;
+      }
+      idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
+    }
+    if (done) {
+      code = 0;
+      break;
+    }
+    if (Clock::now() > idle_deadline) {
+      spdlog::error("estimator: no episode activity for too long; is datri-target running?");
+      code = 1;
+      break;
+    }
+    if (in_episode_) {
+      TakeInputs();
+      ScoreReady(false, episode_.steps);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  WriteMetrics();
+  if (rejected_ > 0) spdlog::warn("estimator: {} inputs rejected", rejected_);
+  return code;
+}
+
+}  // namespace datri::estimator

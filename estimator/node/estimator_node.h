@@ -1,0 +1,83 @@
+// datri-estimator: the centralized estimator and the Table I metrics of a distributed run.
+//
+// Topics
+//   reads   datri/episode            episode start / end (end.steps = steps to score)
+//   reads   datri/target_state       truth, for the metrics only
+//   reads   datri/agent_state        truth of every agent, collisions (pairs closer than d_min);
+//                                    network: direct also the shared state (noise on receipt)
+//   reads   datri/detection          network: direct only
+//   reads   datri/link/agent_state,  network: emulated, dst_id == system.estimator_id: the
+//           datri/link/detection     delayed noisy records of every agent
+//   writes  datri/target_estimate    one per step: multi-source triangulation of the held
+//                                    records, validity reason, covariance, AoI per agent [wall ns]
+//
+// Step k (k >= 1) is scored as VectorEnv does once its truth (target and every agent) is in:
+// tri valid, visible = >= 2 held detections, error, collisions; estimator::EpisodeAccumulator
+// per episode and MetricsAggregator over the run, written to <output>/metrics.json at the end.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "agents/core/base/rng.h"
+#include "agents/core/observation.h"
+#include "agents/core/record.h"
+#include "deploy/launcher/node_support.h"
+#include "estimator/core/metrics.h"
+
+namespace datri::estimator {
+
+class EstimatorNode {
+ public:
+  EstimatorNode(const deploy::Scenario& scenario, bus::Bus& bus);
+  int Run();
+
+ private:
+  struct StepTruth {
+    bool has_target = false;
+    Eigen::Vector3d p_T = Eigen::Vector3d::Zero();
+    std::vector<bool> have;
+    std::vector<Eigen::Vector3d> p;
+  };
+  struct Held {
+    agents::AgentRecord rec{};
+    bool has = false;
+    std::int64_t gen_ns = 0;
+  };
+
+  void StartEpisode(const bus::Episode& ep);
+  void FinishEpisode(std::uint32_t steps);
+  void TakeInputs();
+  void Score(std::uint32_t step, StepTruth& s);
+  void ScoreReady(bool force_all, std::uint32_t up_to);
+  void WriteMetrics() const;
+
+  const deploy::Scenario& sc_;
+  const int n_;
+  bus::TopicSubscriber<bus::Episode> episode_sub_;
+  bus::TopicSubscriber<bus::TargetState> target_sub_;
+  bus::TopicSubscriber<bus::AgentState> state_sub_;
+  std::optional<bus::TopicSubscriber<bus::Detection>> det_sub_;
+  std::optional<bus::TopicSubscriber<bus::LinkAgentState>> link_state_sub_;
+  std::optional<bus::TopicSubscriber<bus::LinkDetection>> link_det_sub_;
+  bus::TopicPublisher<bus::TargetEstimate> estimate_pub_;
+
+  bool in_episode_ = false;
+  bus::Episode episode_{};
+  Rng rng_;
+  std::array<Held, agents::kMaxAgents> held_{};
+  std::map<std::pair<std::uint32_t, std::uint32_t>, bus::AgentState> pend_state_;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, bus::Detection> pend_det_;
+  std::map<std::uint32_t, StepTruth> truth_;
+  std::uint32_t next_step_ = 1;
+  EpisodeAccumulator acc_;
+  MetricsAggregator agg_;
+  std::vector<std::uint32_t> episode_ids_;
+  std::uint64_t seq_ = 0, rejected_ = 0;
+  int episodes_done_ = 0;
+};
+
+}  // namespace datri::estimator

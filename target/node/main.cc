@@ -1,0 +1,15 @@
+// datri-target: episode master and ground-truth target motion (see target_node.h).
+#include "target/node/target_node.h"
+
+int main(int argc, char** argv) {
+  CLI::App app("datri-target: episode master; publishes Episode and TargetState truth",
+               "datri-target");
+  datri::deploy::NodeArgs args;
+  datri::deploy::AddNodeOptions(app, args);
+  return datri::deploy::RunNode(argc, argv, app, args, [&] {
+    const auto scenario = datri::deploy::LoadScenario(args.scenario, args.overrides);
+    auto bus = datri::deploy::MakeNodeBus(scenario, "target");
+    datri::target::TargetNode node(scenario, *bus);
+    return node.Run();
+  });
+}

@@ -1,0 +1,185 @@
+#include "target/node/target_node.h"
+
+#include <cmath>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "agents/core/observation.h"
+
+namespace datri::target {
+
+using Clock = std::chrono::steady_clock;
+
+TargetNode::TargetNode(const deploy::Scenario& scenario, bus::Bus& bus)
+    : sc_(scenario),
+      episode_pub_(bus.Publisher<bus::Episode>(bus::kTopicEpisode)),
+      state_pub_(bus.Publisher<bus::TargetState>(bus::kTopicTargetState)),
+      agent_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
+      det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
+      stats_sub_(bus.Subscriber<bus::ChannelStats>(bus::kTopicChannelStats)) {}
+
+std::uint32_t TargetNode::Poll(std::uint32_t episode) {
+  const int n = sc_.env.num_agents;
+  auto slot = [&](std::uint32_t step) -> StepTruth& {
+    StepTruth& s = steps_[step];
+    if (s.have.empty()) {
+      s.have.assign(n, 0);
+      s.p.assign(n, Eigen::Vector3d::Zero());
+      s.det.assign(n, false);
+    }
+    return s;
+  };
+  for (const auto& m : agent_sub_.Take()) {
+    if (m.episode_id != episode || m.agent_id >= static_cast<std::uint32_t>(n) || !deploy::Finite(m)) {
+      if (m.episode_id != episode && m.episode_id + 1 == episode) continue;  // late, harmless
+      ++rejected_;
+      continue;
+    }
+    ready_[m.agent_id] = true;
+    if (m.step < next_check_) continue;
+    StepTruth& s = slot(m.step);
+    s.have[m.agent_id] |= 1;
+    s.p[m.agent_id] = {m.p_W[0], m.p_W[1], m.p_W[2]};
+  }
+  for (const auto& d : det_sub_.Take()) {
+    if (d.episode_id != episode || d.agent_id >= static_cast<std::uint32_t>(n) || !deploy::Finite(d)) {
+      if (d.episode_id + 1 == episode) continue;
+      ++rejected_;
+      continue;
+    }
+    if (d.step < next_check_) continue;
+    StepTruth& s = slot(d.step);
+    s.have[d.agent_id] |= 2;
+    s.det[d.agent_id] = d.valid;
+  }
+  const trainer::TerminationConfig& tc = sc_.env.termination;
+  while (true) {
+    auto it = steps_.find(next_check_);
+    if (it == steps_.end()) return 0;
+    const StepTruth& s = it->second;
+    for (int h : s.have)
+      if (h != 3) return 0;
+    bool failed = false;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d& p = s.p[i];
+      failed = failed || p.z() < tc.min_altitude_m || p.z() > tc.max_altitude_m ||
+               std::abs(p.x()) > tc.arena_half_size_m || std::abs(p.y()) > tc.arena_half_size_m;
+      for (int j = i + 1; j < n; ++j) failed = failed || (p - s.p[j]).norm() < tc.crash_distance_m;
+      lost_s_[i] = s.det[i] ? 0.0 : lost_s_[i] + sc_.env.dt_s;
+      failed = failed || lost_s_[i] > tc.target_lost_s;
+    }
+    const std::uint32_t step = next_check_;
+    steps_.erase(it);
+    ++next_check_;
+    if (failed) return step;
+  }
+}
+
+bool TargetNode::WaitReady(std::uint32_t episode, double timeout_s) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < deadline && !deploy::StopRequested()) {
+    Poll(episode);
+    bool all = true;
+    for (bool r : ready_) all = all && r;
+    if (all) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+int TargetNode::Run() {
+  const int n = sc_.env.num_agents;
+  const bool emulated = sc_.system.network == deploy::Network::kEmulated;
+  // Discovery: agents and the estimator subscribe to the truth; the channel reports itself.
+  {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 3);
+    bool channel_ok = !emulated;
+    while (Clock::now() < deadline && !deploy::StopRequested()) {
+      if (!stats_sub_.Take().empty()) channel_ok = true;
+      if (state_pub_.MatchedSubscribers() >= n + 1 && channel_ok) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (deploy::StopRequested()) return 130;
+    spdlog::info("discovery: {} truth subscribers, channel {}", state_pub_.MatchedSubscribers(),
+                 channel_ok ? "ready" : "not seen");
+  }
+  const double dt = sc_.env.dt_s;
+  const auto steps = static_cast<std::uint32_t>(sc_.env.EpisodeSteps());
+  const auto step_wall = std::chrono::duration<double>(dt / sc_.system.time_scale);
+  std::array<agents::AgentState, agents::kMaxAgents> spawn{};
+  std::array<agents::DynamicsParams, agents::kMaxAgents> dyn{};
+  for (int e = 0; e < sc_.system.episodes; ++e) {
+    const auto id = static_cast<std::uint32_t>(e);
+    TargetMotion motion(sc_.env.target);
+    const std::uint64_t seed = deploy::EpisodeSeed(sc_.system.seed, id);
+    deploy::SpawnFromSeed(sc_.env, seed, sc_.system.curriculum_level, motion, spawn.data(), dyn.data());
+    steps_.clear();
+    next_check_ = 1;
+    lost_s_.assign(n, 0.0);
+    ready_.assign(n, false);
+
+    bus::Episode ep;
+    ep.header = {0, seq_++, deploy::WallNowNs()};
+    ep.episode_id = id;
+    ep.seed = seed;
+    ep.curriculum_level = sc_.system.curriculum_level;
+    ep.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kStart);
+    ep.num_agents = static_cast<std::uint32_t>(n);
+    ep.steps = steps;
+    // The start lies a little ahead so that every process has set the episode up.
+    const double lead_s = 0.3;
+    ep.start_time_ns = ep.header.gen_time_ns + static_cast<std::int64_t>(lead_s * 1e9);
+    episode_pub_.Publish(ep);
+    if (!WaitReady(id, sc_.system.settle_s))
+      spdlog::warn("episode {}: not every agent reported ready within {} s", id, sc_.system.settle_s);
+    spdlog::info("episode {}/{} seed {} starts", id + 1, sc_.system.episodes, seed);
+    // Map the wall start onto the steady clock for scheduling.
+    const auto start = Clock::now() + std::chrono::nanoseconds(ep.start_time_ns - deploy::WallNowNs());
+    std::uint32_t ended = steps;
+    for (std::uint32_t k = 0; k <= steps; ++k) {
+      if (k > 0) motion.Step(dt);
+      if (!deploy::SleepUntil(start + std::chrono::duration_cast<Clock::duration>(step_wall * k)))
+        return 130;
+      bus::TargetState ts;
+      ts.header = {0, seq_++, deploy::WallNowNs()};
+      ts.episode_id = id;
+      ts.step = k;
+      for (int c = 0; c < 3; ++c) {
+        ts.p_W[c] = motion.state().p_W[c];
+        ts.v_W[c] = motion.state().v_W[c];
+      }
+      state_pub_.Publish(ts);
+      const std::uint32_t fail = Poll(id);
+      if (fail > 0) {
+        ended = fail;
+        break;
+      }
+    }
+    // Give the last step's inputs time to arrive, then check them.
+    if (ended == steps) {
+      const auto until = Clock::now() + std::chrono::milliseconds(100);
+      while (Clock::now() < until) {
+        const std::uint32_t fail = Poll(id);
+        if (fail > 0) {
+          ended = fail;
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    }
+    bus::Episode end = ep;
+    end.header = {0, seq_++, deploy::WallNowNs()};
+    end.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kEnd);
+    end.steps = ended;
+    episode_pub_.Publish(end);
+    spdlog::info("episode {}/{} ended after {} steps{}", id + 1, sc_.system.episodes, ended,
+                 ended < steps ? " (terminated)" : "");
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  }
+  if (rejected_ > 0) spdlog::warn("rejected {} bad input messages", rejected_);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  return 0;
+}
+
+}  // namespace datri::target

@@ -1,0 +1,58 @@
+// datri-target: the episode master of a simulated run.
+//
+// Topics
+//   writes  datri/episode        Episode{start} (id, seed, curriculum level, start_time_ns,
+//                                num_agents, steps) before, Episode{end} (steps actually run)
+//                                after every episode
+//   writes  datri/target_state   TargetState truth, one per step k at start + k dt / time_scale
+//   reads   datri/agent_state    readiness (an agent's step-0 state) and truth for terminations
+//   reads   datri/detection      validity per step for the target-lost termination
+//   reads   datri/channel_stats  readiness of datri-channel (network: emulated)
+//
+// The target's initial state comes from deploy::SpawnFromSeed(seed), the same call the agents
+// make, so the truth matches what they spawned around. Terminations follow VectorEnv: crash
+// (agents closer than crash_distance_m), out of bounds, target lost longer than target_lost_s;
+// the episode then ends after that step (Episode{end}.steps = last step).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "deploy/launcher/node_support.h"
+
+namespace datri::target {
+
+class TargetNode {
+ public:
+  TargetNode(const deploy::Scenario& scenario, bus::Bus& bus);
+  // Runs every episode; returns the exit code.
+  int Run();
+  std::uint64_t rejected() const { return rejected_; }
+
+ private:
+  bool WaitReady(std::uint32_t episode, double timeout_s);
+  // Reads agent inputs; returns the step at which the episode failed (0: none yet).
+  std::uint32_t Poll(std::uint32_t episode);
+
+  const deploy::Scenario& sc_;
+  bus::TopicPublisher<bus::Episode> episode_pub_;
+  bus::TopicPublisher<bus::TargetState> state_pub_;
+  bus::TopicSubscriber<bus::AgentState> agent_sub_;
+  bus::TopicSubscriber<bus::Detection> det_sub_;
+  bus::TopicSubscriber<bus::ChannelStats> stats_sub_;
+  std::uint64_t seq_ = 0;
+  std::uint64_t rejected_ = 0;
+  // Per episode bookkeeping for terminations.
+  struct StepTruth {
+    std::vector<int> have;  // per agent: state seen (bit 1), detection seen (bit 2)
+    std::vector<Eigen::Vector3d> p;
+    std::vector<bool> det;
+  };
+  std::map<std::uint32_t, StepTruth> steps_;
+  std::uint32_t next_check_ = 1;
+  std::vector<double> lost_s_;
+  std::vector<bool> ready_;
+};
+
+}  // namespace datri::target
