@@ -489,6 +489,8 @@ struct Trainer::Impl {
     UpdateStats st;
     actor->train();
     critic->train();
+    // Curriculum hook: the env counts vector steps (one Step of every env), we count env steps.
+    env.SetGlobalStep(global_step / N);
     Collect(st);
     const auto t1 = std::chrono::steady_clock::now();
     st.rollout_seconds = std::chrono::duration<double>(t1 - t0).count();

@@ -1,0 +1,33 @@
+# Condition 2 of the paper (Table II): privileged reward: like noisy.yaml (same noisy,
+# delayed observations) but the reward is computed from the clean delayed states.
+# Differs from noisy.yaml in reward.path only.
+env:
+  reward:
+    path: privileged
+  observation:
+    use_aoi: true
+    stack_k: 1
+  estimator:
+    covariance_model: multi_source
+  # The paper's 200k-step, three-phase curriculum (curriculum.h), compressed for short budgets:
+  # step_scale 0.02 ends the last ramp at 4000 global steps. datri-train --curriculum-fit F
+  # overrides step_scale so that the last ramp ends at F x the --steps budget.
+  curriculum:
+    step_scale: 0.02
+trainer:
+  architecture: gru
+  encoder_width: 64
+  encoder_layers: 2
+  gru_hidden: 64
+  sequence_length: 32
+  rollout_length: 64
+  num_epochs: 2
+  num_minibatches: 2
+  actor_lr: 5.0e-4
+  critic_lr: 5.0e-4
+  entropy_coef: 0.005
+  num_threads: 2
+run:
+  envs: 256
+  steps: 5000
+  checkpoint_every: 10

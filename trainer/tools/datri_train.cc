@@ -1,0 +1,312 @@
+// datri-train: trains the shared MAPPO policy on the vectorized environment under a step and/or
+// wall-clock budget, with the paper's curriculum, checkpoints, training curves (CSV) and the
+// exported policy file. `--benchmark` measures training throughput instead (no files written).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <spdlog/spdlog.h>
+#include <string>
+#include <vector>
+
+#include "agents/core/base/config_error.h"
+#include "trainer/core/env/vec_env.h"
+#include "trainer/core/trainer.h"
+#include "trainer/tools/train_run.h"
+
+namespace {
+
+using namespace datri::trainer;
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+struct Args {
+  std::string config;
+  std::string out = "runs/train";
+  std::string resume;
+  int envs = -1;
+  int threads = -1;
+  int torch_threads = -1;
+  std::int64_t steps = -1;
+  double wall_s = -1.0;
+  int checkpoint_every = -1;
+  long long seed = -1;
+  bool no_tty = false;
+  double curriculum_fit = -1.0;
+  // benchmark
+  bool benchmark = false;
+  std::vector<int> bench_envs;
+  int bench_updates = 3;
+};
+
+std::string Human(double x) {
+  char buf[32];
+  if (x >= 1e9) std::snprintf(buf, sizeof(buf), "%.2fG", x / 1e9);
+  else if (x >= 1e6) std::snprintf(buf, sizeof(buf), "%.2fM", x / 1e6);
+  else if (x >= 1e3) std::snprintf(buf, sizeof(buf), "%.1fk", x / 1e3);
+  else std::snprintf(buf, sizeof(buf), "%.0f", x);
+  return buf;
+}
+
+std::string Duration(double s) {
+  if (!(s >= 0) || s > 1e7) return "--";
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  else std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
+  return buf;
+}
+
+double MeanLevel(const CurriculumLevels& l) {
+  double s = 0;
+  for (double v : l) s += v;
+  return s / kNumCurriculumDims;
+}
+
+// Throughput benchmark: `updates` timed updates (after one warm-up update) per number of worlds.
+int Benchmark(const TrainFile& tf, const Args& a) {
+  std::printf("| worlds | env threads | torch threads | rollout x T | world steps/s | env step %% | "
+              "actor+critic fwd %% | PPO update %% | s/update |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (int n : a.bench_envs) {
+    VectorEnv venv(tf.env, n, tf.run.env_threads);
+    TimedEnv env(venv);
+    Trainer trainer(tf.trainer, env);
+    trainer.RunUpdate();  // warm-up (allocations, first-touch)
+    env.TakeStepSeconds();
+    double total = 0, rollout = 0, step = 0;
+    std::int64_t steps = 0;
+    for (int u = 0; u < a.bench_updates; ++u) {
+      const UpdateStats s = trainer.RunUpdate();
+      total += s.seconds;
+      rollout += s.rollout_seconds;
+      step += env.TakeStepSeconds();
+      steps += static_cast<std::int64_t>(tf.trainer.rollout_length) * n;
+    }
+    std::printf("| %d | %d | %d | %d | %.0f | %.1f | %.1f | %.1f | %.2f |\n", n, venv.threads(),
+                tf.trainer.num_threads, tf.trainer.rollout_length, steps / total,
+                100 * step / total, 100 * (rollout - step) / total,
+                100 * (total - rollout) / total, total / a.bench_updates);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
+          const std::string& command) {
+  fs::create_directories(a.out);
+  std::ofstream((fs::path(a.out) / "command.txt").string(), std::ios::app) << command << "\n";
+  const std::string ckpt = (fs::path(a.out) / "checkpoint.pt").string();
+  const std::string policy_path = (fs::path(a.out) / "policy.datri").string();
+  const std::string env_yaml = (fs::path(a.out) / "env.yaml").string();
+  const std::string curve_path = (fs::path(a.out) / "curves.csv").string();
+  {
+    std::ofstream f((fs::path(a.out) / "train.yaml").string());
+    f << config_text;
+    YAML::Emitter em;
+    em << (tf.env_node ? tf.env_node : YAML::Node(YAML::NodeType::Map));
+    std::ofstream e(env_yaml);
+    e << em.c_str() << "\n";
+  }
+
+  VectorEnv venv(tf.env, tf.run.envs, tf.run.env_threads);
+  TimedEnv env(venv);
+  Trainer trainer(tf.trainer, env);
+  const int N = tf.run.envs;
+  bool append = false;
+  if (!a.resume.empty()) {
+    trainer.LoadCheckpoint(a.resume);
+    append = fs::exists(curve_path);
+    spdlog::info("resumed from {} at update {}, global step {}", a.resume, trainer.num_updates(),
+                 trainer.global_step() / N);
+  }
+  std::ofstream curve(curve_path, append ? std::ios::app : std::ios::trunc);
+  if (!curve) throw std::runtime_error("cannot write " + curve_path);
+  if (!append) WriteCurveHeader(curve);
+
+  spdlog::info("datri-train: {} worlds x {} agents, obs {} state {}, {} env threads, {} torch "
+               "threads; {}", N, venv.num_agents(), venv.obs_dim(), venv.state_dim(),
+               venv.threads(), tf.trainer.num_threads, SummarizeEnvConfig(tf.env));
+  spdlog::info("budget: {} global steps, {} s wall; output {}",
+               tf.run.steps > 0 ? std::to_string(tf.run.steps) : std::string("unbounded"),
+               tf.run.wall_s > 0 ? std::to_string(tf.run.wall_s) : std::string("unbounded"),
+               a.out);
+  if (tf.run.steps <= 0 && tf.run.wall_s <= 0)
+    spdlog::warn("no budget set (--steps / --wall): training runs until interrupted (Ctrl-C)");
+
+  const bool tty = !a.no_tty && isatty(fileno(stderr));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t start_step = trainer.global_step() / N;
+  double last_update_s = 0.0;
+  std::string last_reason = "interrupted";
+  double ret_ema = 0, valid_ema = 0;
+  bool have_ema = false;
+  while (true) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::int64_t gstep = trainer.global_step() / N;
+    if (g_stop) { last_reason = "interrupted"; break; }
+    if (tf.run.steps > 0 && gstep >= tf.run.steps) { last_reason = "step budget reached"; break; }
+    if (tf.run.wall_s > 0 && elapsed + last_update_s > tf.run.wall_s) {
+      last_reason = "wall budget reached";
+      break;
+    }
+    const UpdateStats s = trainer.RunUpdate();
+    const double env_s = env.TakeStepSeconds();
+    last_update_s = s.seconds;
+    CurveRow r;
+    r.update = s.update;
+    r.global_step = s.global_step / N;
+    r.env_steps = s.global_step;
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.mean_reward = s.mean_reward;
+    r.episodes = s.episodes;
+    r.episode_return = s.episode_return;
+    r.valid_rate = s.valid_triangulation_rate;
+    r.episode_length = s.episode_length;
+    r.policy_loss = s.policy_loss;
+    r.value_loss = s.value_loss;
+    r.entropy = s.entropy;
+    r.approx_kl = s.approx_kl;
+    r.clip_fraction = s.clip_fraction;
+    r.actor_lr = s.actor_lr;
+    r.fps = s.fps;
+    r.env_step_s = env_s;
+    r.rollout_s = s.rollout_seconds;
+    r.update_s = s.seconds - s.rollout_seconds;
+    const CurriculumLevels& lv = venv.levels();
+    for (int d = 0; d < kNumCurriculumDims; ++d) r.levels[d] = lv[d];
+    WriteCurveRow(curve, r);
+    curve.flush();
+    if (s.episodes > 0) {
+      if (!have_ema) { ret_ema = s.episode_return; valid_ema = s.valid_triangulation_rate; }
+      ret_ema = 0.7 * ret_ema + 0.3 * s.episode_return;
+      valid_ema = 0.7 * valid_ema + 0.3 * s.valid_triangulation_rate;
+      have_ema = true;
+    }
+    // ETA: whichever budget ends first.
+    const double rate = (r.global_step - start_step) / std::max(r.wall_s, 1e-9);
+    double eta = 1e30;
+    if (tf.run.steps > 0) eta = std::min(eta, (tf.run.steps - r.global_step) / std::max(rate, 1e-9));
+    if (tf.run.wall_s > 0) eta = std::min(eta, tf.run.wall_s - r.wall_s);
+    char line[320];
+    std::snprintf(line, sizeof(line),
+                  "upd %lld | step %s%s%s | %s env-steps | %s fps | ETA %s | return %.2f | valid "
+                  "%.1f%% | len %.0f | kl %.4f | level %.2f",
+                  static_cast<long long>(r.update), Human(r.global_step).c_str(),
+                  tf.run.steps > 0 ? "/" : "",
+                  tf.run.steps > 0 ? Human(tf.run.steps).c_str() : "",
+                  Human(r.env_steps).c_str(), Human(s.fps).c_str(), Duration(eta).c_str(),
+                  have_ema ? ret_ema : 0.0, 100 * (have_ema ? valid_ema : 0.0), s.episode_length,
+                  s.approx_kl, MeanLevel(lv));
+    if (tty) std::fprintf(stderr, "\r\033[K%s", line);
+    else spdlog::info("{}", line);
+    if (tf.run.checkpoint_every > 0 && s.update % tf.run.checkpoint_every == 0)
+      trainer.SaveCheckpoint(ckpt);
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  trainer.SaveCheckpoint(ckpt);
+  trainer.ExportPolicy(policy_path);
+  const std::int64_t gstep = trainer.global_step() / N;
+  spdlog::info("stopped ({}): {} updates, {} global steps, {} env steps, {:.1f} s wall",
+               last_reason, trainer.num_updates(), gstep, trainer.global_step(), wall);
+  spdlog::info("checkpoint {}, curves {}, policy {}", ckpt, curve_path, policy_path);
+  std::printf("evaluate with:\n  datri-eval --config %s --policy %s --episodes 1000 --json %s\n",
+              env_yaml.c_str(), policy_path.c_str(),
+              (fs::path(a.out) / "eval.json").string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // OpenBLAS must not start its own thread pool on top of torch's (read when it initialises).
+  setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  CLI::App app{"datri-train: MAPPO training of the shared datri policy on the vectorized "
+               "environment (curriculum, checkpoints, training curves, policy export)"};
+  Args a;
+  app.add_option("--config,-c", a.config,
+                 "run YAML with sections env: (EnvConfig), trainer: (TrainConfig), run: (budget)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out,-o", a.out, "run directory (checkpoint.pt, curves.csv, policy.datri, "
+                                    "env.yaml, train.yaml)")->capture_default_str();
+  app.add_option("--resume", a.resume, "continue from this checkpoint (same config)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--envs", a.envs, "parallel worlds (default: run.envs, 1024)")
+      ->check(CLI::Range(1, 65536));
+  app.add_option("--threads", a.threads, "threads stepping the worlds (0: one per core; default "
+                                         "run.env_threads)")->check(CLI::Range(0, 256));
+  app.add_option("--torch-threads", a.torch_threads, "torch threads (default trainer.num_threads)")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--steps", a.steps, "budget in global steps (one Step of every world); 0: none")
+      ->check(CLI::Range(static_cast<std::int64_t>(0), static_cast<std::int64_t>(1e12)));
+  app.add_option("--wall", a.wall_s, "budget in wall-clock seconds; 0: none")
+      ->check(CLI::Range(0.0, 1e8));
+  app.add_option("--checkpoint-every", a.checkpoint_every, "updates between checkpoints (0: final "
+                                                           "only; default run.checkpoint_every)")
+      ->check(CLI::Range(0, 1'000'000));
+  app.add_option("--seed", a.seed, "seed (default trainer.seed)")
+      ->check(CLI::Range(0LL, 1LL << 62));
+  app.add_option("--curriculum-fit", a.curriculum_fit,
+                 "set env.curriculum.step_scale so the last ramp ends at this fraction of the "
+                 "--steps budget (needs a step budget)")->check(CLI::Range(0.01, 1.0));
+  app.add_flag("--no-tty", a.no_tty, "log lines instead of the updating progress line");
+  app.add_flag("--benchmark", a.benchmark, "measure training throughput and its breakdown");
+  app.add_option("--bench-envs", a.bench_envs, "worlds per benchmark case")->delimiter(',');
+  app.add_option("--bench-updates", a.bench_updates, "timed updates per case")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    std::string text;
+    TrainFile tf;
+    if (!a.config.empty()) {
+      std::ifstream f(a.config);
+      std::stringstream ss;
+      ss << f.rdbuf();
+      text = ss.str();
+      tf = LoadTrainFileFromPath(a.config);
+    }
+    if (a.envs > 0) tf.run.envs = a.envs;
+    if (a.threads >= 0) tf.run.env_threads = a.threads;
+    if (a.torch_threads > 0) tf.trainer.num_threads = a.torch_threads;
+    if (a.steps >= 0) tf.run.steps = a.steps;
+    if (a.wall_s >= 0) tf.run.wall_s = a.wall_s;
+    if (a.checkpoint_every >= 0) tf.run.checkpoint_every = a.checkpoint_every;
+    if (a.seed >= 0) tf.trainer.seed = static_cast<std::uint64_t>(a.seed);
+    if (a.curriculum_fit > 0) {
+      if (tf.run.steps <= 0) throw datri::ConfigError("--curriculum-fit", "needs a --steps budget");
+      double last_end = 0;
+      for (const Ramp& r : tf.env.curriculum.ramps) last_end = std::max(last_end, r.end_step);
+      tf.env.curriculum.step_scale = a.curriculum_fit * tf.run.steps / std::max(last_end, 1.0);
+      if (!tf.env_node) tf.env_node = YAML::Node(YAML::NodeType::Map);
+      tf.env_node["curriculum"]["step_scale"] = tf.env.curriculum.step_scale;
+      spdlog::info("curriculum: step_scale {:.5g} (last ramp ends at global step {:.0f})",
+                   tf.env.curriculum.step_scale, last_end * tf.env.curriculum.step_scale);
+    }
+    Validate(tf.run);
+    Validate(tf.trainer);
+    Validate(tf.env);
+    if (a.benchmark) {
+      if (a.bench_envs.empty()) a.bench_envs = {1024, 4096};
+      return Benchmark(tf, a);
+    }
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    std::string command;
+    for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+    return Train(tf, a, text, command);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "datri-train: error: %s\n", e.what());
+    return 1;
+  }
+}
