@@ -358,11 +358,15 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
 
 int AgentNode::Run() {
   // Wait until the readers of the raw topics are there (target, estimator, teammates, channel).
-  const int want = 2 + (n_ - 1) + (sc_.system.network == deploy::Network::kEmulated ? 1 : 0);
+  // Readers of agent_state: target, estimator, every agent (this one too), the channel;
+  // of detection: target, estimator, the channel (emulated) or the teammates (direct).
+  const bool emulated = sc_.system.network == deploy::Network::kEmulated;
+  const int want = 2 + n_ + (emulated ? 1 : 0);
+  const int want_det = 2 + (emulated ? 1 : n_ - 1);
   {
     const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s);
     while (Clock::now() < deadline && !deploy::StopRequested() &&
-           (state_pub_.MatchedSubscribers() < want || det_pub_.MatchedSubscribers() < want - 1))
+           (state_pub_.MatchedSubscribers() < want || det_pub_.MatchedSubscribers() < want_det))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   spdlog::info("agent {}: {} readers of agent_state", id_, state_pub_.MatchedSubscribers());
@@ -375,7 +379,11 @@ int AgentNode::Run() {
     }
     for (const auto& ep : episode_sub_.Take()) {
       if (ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart)) {
-        if (in_episode_ && ep.episode_id == episode_.episode_id) continue;
+        if (in_episode_ && ep.episode_id == episode_.episode_id) {
+          // The master moved the start (late readiness): follow it before the first step.
+          if (last_step_ < 0) clock_.start_ns = episode_.start_time_ns = ep.start_time_ns;
+          continue;
+        }
         if (static_cast<int>(ep.episode_id) < episodes_done_) continue;  // history replay
         StartEpisode(ep);
         idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);

@@ -93,7 +93,7 @@ void ChannelNode::TakeInputs() {
   for (const auto& s : state_sub_.Take()) {
     if (!in_episode_ || s.episode_id != episode_.episode_id || s.agent_id >= static_cast<std::uint32_t>(n_) ||
         !deploy::Finite(s)) {
-      if (!(in_episode_ && s.episode_id + 1 == episode_.episode_id) && in_episode_) ++rejected_;
+      if (in_episode_ && s.episode_id + 1 != episode_.episode_id && s.episode_id != episode_.episode_id + 1) ++rejected_;
       continue;
     }
     pend_state_[{s.agent_id, s.step}] = s;
@@ -101,7 +101,7 @@ void ChannelNode::TakeInputs() {
   for (const auto& d : det_sub_.Take()) {
     if (!in_episode_ || d.episode_id != episode_.episode_id || d.agent_id >= static_cast<std::uint32_t>(n_) ||
         !deploy::Finite(d)) {
-      if (!(in_episode_ && d.episode_id + 1 == episode_.episode_id) && in_episode_) ++rejected_;
+      if (in_episode_ && d.episode_id + 1 != episode_.episode_id && d.episode_id != episode_.episode_id + 1) ++rejected_;
       continue;
     }
     pend_det_[{d.agent_id, d.step}] = d;
@@ -234,9 +234,11 @@ int ChannelNode::Run() {
     bool done = false;
     for (const auto& ep : episode_sub_.Take()) {
       if (ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart)) {
-        if ((in_episode_ && ep.episode_id == episode_.episode_id) ||
-            static_cast<int>(ep.episode_id) < episodes_done_)
+        if (in_episode_ && ep.episode_id == episode_.episode_id) {
+          clock_.start_ns = episode_.start_time_ns = ep.start_time_ns;  // moved start
           continue;
+        }
+        if (static_cast<int>(ep.episode_id) < episodes_done_) continue;
         if (in_episode_) EndEpisode();
         StartEpisode(ep);
       } else if (in_episode_ && ep.episode_id == episode_.episode_id) {

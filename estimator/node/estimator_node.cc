@@ -45,7 +45,7 @@ void EstimatorNode::StartEpisode(const bus::Episode& ep) {
 void EstimatorNode::TakeInputs() {
   const std::uint32_t ep = episode_.episode_id;
   auto bad = [&](std::uint32_t episode) {
-    if (in_episode_ && episode + 1 != ep && episode != ep) ++rejected_;
+    if (in_episode_ && episode + 1 != ep && episode != ep && episode != ep + 1) ++rejected_;
   };
   for (const auto& t : target_sub_.Take()) {
     if (!in_episode_ || t.episode_id != ep || !deploy::Finite(t)) {

@@ -133,6 +133,12 @@ int TargetNode::Run() {
     episode_pub_.Publish(ep);
     if (!WaitReady(id, sc_.system.settle_s))
       spdlog::warn("episode {}: not every agent reported ready within {} s", id, sc_.system.settle_s);
+    if (deploy::WallNowNs() > ep.start_time_ns - static_cast<std::int64_t>(0.05e9)) {
+      // Readiness came late: move the start (same episode id, receivers follow it).
+      ep.header = {0, seq_++, deploy::WallNowNs()};
+      ep.start_time_ns = ep.header.gen_time_ns + static_cast<std::int64_t>(0.2e9);
+      episode_pub_.Publish(ep);
+    }
     spdlog::info("episode {}/{} seed {} starts", id + 1, sc_.system.episodes, seed);
     // Map the wall start onto the steady clock for scheduling.
     const auto start = Clock::now() + std::chrono::nanoseconds(ep.start_time_ns - deploy::WallNowNs());

@@ -1,0 +1,25 @@
+# Multi-process tests: whole scenarios through datri-launch (label integration). Each test has
+# its own DDS domain id so tests may run in parallel.
+if(NOT TARGET datri-launch)
+  return()
+endif()
+set(_launch $<TARGET_FILE:datri-launch>)
+set(_sh ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.sh)
+set(_sc ${PROJECT_SOURCE_DIR}/deploy/scenarios)
+set(_deps datri-agent datri-target datri-channel datri-estimator)
+if(DATRI_WITH_FASTDDS)
+  add_test(NAME integration_smoke_fastdds COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml channel 141)
+  add_test(NAME integration_kill_agent COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml kill 144)
+  add_test(NAME integration_smoke_direct COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml smoke 145
+           --set system.network=direct)
+  set_tests_properties(integration_smoke_fastdds integration_kill_agent integration_smoke_direct
+                       PROPERTIES LABELS integration TIMEOUT 90)
+endif()
+if(DATRI_WITH_CYCLONEDDS)
+  add_test(NAME integration_smoke_cyclonedds COMMAND ${_sh} ${_launch} ${_sc}/smoke_cyclonedds.yaml smoke 142)
+  set_tests_properties(integration_smoke_cyclonedds PROPERTIES LABELS integration TIMEOUT 90)
+endif()
+if(DATRI_WITH_FASTDDS AND DATRI_WITH_CYCLONEDDS)
+  add_test(NAME integration_smoke_mixed COMMAND ${_sh} ${_launch} ${_sc}/smoke_mixed.yaml smoke 143)
+  set_tests_properties(integration_smoke_mixed PROPERTIES LABELS integration TIMEOUT 90)
+endif()

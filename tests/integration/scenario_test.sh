@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Multi-process integration tests through datri-launch.
+#   scenario_test.sh <launcher> <scenario> <mode> <domain> [extra --set ...]
+# mode: smoke   exit 0, every episode scored, visibility > 0 in some episode
+#       channel smoke + delivered latency and drop rate against the configured channel
+#       kill    kill agent 1 mid-run: the launcher must exit non-zero and name agent_1
+set -uo pipefail
+launcher=$1 scenario=$2 mode=$3 domain=$4
+shift 4
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+args=("$scenario" --set "system.output=$out" --set "system.domain_id=$domain" "$@")
+
+if [[ $mode == kill ]]; then
+  "$launcher" "${args[@]}" --set system.episodes=3 >"$out/log" 2>&1 &
+  lpid=$!
+  for _ in $(seq 100); do
+    apid=$(pgrep -P "$lpid" -f -- "datri-agent.*--id 1" || true)
+    [[ -n $apid ]] && break
+    sleep 0.1
+  done
+  sleep 5
+  [[ -n ${apid:-} ]] && kill -9 "$apid"
+  wait "$lpid"
+  rc=$?
+  cat "$out/log" | tail -5
+  [[ $rc -ne 0 ]] || { echo "FAIL: launcher exited 0 after a killed agent"; exit 1; }
+  grep -q "agent_1" "$out/report/report.md" || { echo "FAIL: report does not name agent_1"; exit 1; }
+  grep -q "signal" "$out/report/report.md" || { echo "FAIL: report does not give the signal"; exit 1; }
+  echo "PASS: launcher exit $rc, agent_1 reported"
+  exit 0
+fi
+
+"$launcher" "${args[@]}" >"$out/log" 2>&1
+rc=$?
+tail -4 "$out/log"
+[[ $rc -eq 0 ]] || { echo "FAIL: launcher exit $rc"; cat "$out/log"; exit 1; }
+python3 - "$out" "$mode" <<'PY'
+import json, math, sys
+out, mode = sys.argv[1], sys.argv[2]
+m = json.load(open(out + "/metrics.json"))
+r = json.load(open(out + "/report/report.json"))
+eps = m["episodes"]
+assert len(eps) == 2, f"expected 2 episodes, got {len(eps)}"
+assert all(e["steps"] > 0 for e in eps), eps
+assert max(e["visibility_pct"] for e in eps) > 0, "no visibility at all"
+assert r["failures"] == [], r["failures"]
+for e in eps:
+    if e["has_rmse"]:
+        assert e["rmse_m"] < 50, f"implausible RMSE {e['rmse_m']}"
+print("episodes:", [(round(e["rmse_m"], 3), round(e["tri_valid_pct"], 1), round(e["visibility_pct"], 1)) for e in eps])
+if mode == "channel":
+    c = json.load(open(out + "/channel.json"))
+    sent = sum(l["sent"] for l in c["links"]); lost = sum(l["dropped_loss"] for l in c["links"])
+    p = lost / sent
+    bound = 4 * math.sqrt(0.1 * 0.9 / sent)
+    assert abs(p - 0.1) < bound, f"drop rate {p:.3f} vs 0.1 +- {bound:.3f} (n={sent})"
+    # Delivered packets: lognormal(100 ms, 30 ms) latency, minus the out-of-order arrivals the
+    # hold discards (biases the delivered mean low by a few ms), plus DDS/timer delays scaled by
+    # time_scale. Reference band measured in-process: 93..100 ms; tolerance +-12 ms.
+    for l in c["links"]:
+        assert 80 <= l["latency_mean_ms"] <= 120, f"link {l['src']}->{l['dst']} mean latency {l['latency_mean_ms']:.1f} ms"
+        assert l["mean_aoi_ms"] > 50, l
+    print(f"drop rate {p:.3f} (n={sent}), latency means", [round(l["latency_mean_ms"], 1) for l in c["links"]],
+          "added latency", c["added_latency_wall_ms"])
+PY
