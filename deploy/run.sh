@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The main command on a fresh Debian 12 machine: install dependencies, build, then run the default
+# scenario (2 agents, emulated channel at the project defaults) with datri-launch and print the
+# metrics table. Uses trainer/policies/noisy.policy when it exists, else the scripted baseline.
+# Extra arguments go to datri-launch (e.g. --dds cyclonedds, --set system.episodes=5).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$root/deploy/install-deps.sh"
+"$root/deploy/build.sh"
+build=${DATRI_BUILD_DIR:-$root/build}
+policy=scripted
+if [[ -f $root/trainer/policies/noisy.policy ]]; then
+  policy=$root/trainer/policies/noisy.policy
+fi
+out=${DATRI_OUT:-$root/datri-out/default}
+"$build/deploy/launcher/datri-launch" "$root/deploy/scenarios/default.yaml" \
+  --set "system.policy=$policy" --set "system.output=$out" "$@"
+echo
+cat "$out/report/report.md"
+echo
+echo "report: $out/report/report.md (and report.json)"
