@@ -1,5 +1,6 @@
 # datri_env: the vectorized Dec-POMDP (worlds, curriculum, configuration), core libraries only.
-add_library(datri_env curriculum.cc episode_config.cc env_config.cc spawn.cc world_pool.cc
+add_library(datri_env curriculum.cc episode_config.cc env_config.cc spawn.cc global_state.cc
+                      world_pool.cc
                       vec_env.cc evaluate.cc)
 datri_target_defaults(datri_env)
 target_link_libraries(datri_env PUBLIC datri_agents_task datri_target_core datri_channel_core

@@ -16,6 +16,7 @@
 #include "channel/core/delay_stream.h"
 #include "channel/core/dual_path.h"
 #include "estimator/core/triangulation.h"
+#include "trainer/core/env/global_state.h"
 #include "trainer/core/env/spawn.h"
 
 namespace datri::trainer {
@@ -28,12 +29,10 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kMaxAgents = agents::kMaxAgents;
 constexpr double kPreRollS = 1.0;  // records exist from before the episode: generated at -1 s
 constexpr int kStreamCapacity = 16;
-constexpr int kTrueAgentDim = 15;
 
 using RecordPair = channel::CleanNoisy<agents::AgentRecord>;
 using Stream = channel::DelayStream<RecordPair, kStreamCapacity>;
 
-int StateDim(int c) { return kTrueAgentDim * c + 6 + 5 + 1 + (c - 1); }
 
 float F(double x) { return static_cast<float>(x); }
 
@@ -101,7 +100,7 @@ VectorEnv::VectorEnv(const EnvConfig& config, int num_envs, int threads)
   if (num_envs < 1) throw ConfigError("num_envs", "must be >= 1");
   frame_dim_ = agents::FrameDim(config_.num_agents, config_.observation);
   obs_dim_ = agents::ObservationDim(config_.num_agents, config_.observation);
-  state_dim_ = StateDim(config_.num_agents);
+  state_dim_ = GlobalStateDim(config_.num_agents);
   layout_ = agents::FrameLayout(config_.num_agents, config_.observation);
   levels_ = LevelsAt(config_.curriculum, 0.0);
   worlds_.reserve(static_cast<std::size_t>(num_envs));
@@ -372,49 +371,10 @@ void VectorEnv::WriteObservations(World& w, float* obs, bool reset_stack) {
 }
 
 void VectorEnv::WriteState(const World& w, float* state) const {
-  const EnvConfig& c = config_;
-  const int n = c.num_agents;
-  const double L = c.observation.position_scale_m;
-  const agents::DynamicsConfig& d = c.agent.dynamics;
-  const double zspan = std::max(c.agent.zoom.z_max - 1.0, 1e-9);
-  for (int i = 0; i < n; ++i) {
-    float* o = state + static_cast<std::size_t>(i) * state_dim_;
-    for (int m = 0; m < n; ++m) {
-      const int a = m == 0 ? i : agents::MateId(i, m - 1);
-      const agents::AgentState& s = w.agents[a];
-      for (int k = 0; k < 3; ++k) *o++ = F(s.p_W[k] / L);
-      *o++ = F(s.v_W.x() / d.vel_xy_scale);
-      *o++ = F(s.v_W.y() / d.vel_xy_scale);
-      *o++ = F(s.v_W.z() / d.vel_z_scale);
-      const double yaw = YawFromQuat(s.q_WB);
-      *o++ = F(std::cos(yaw));
-      *o++ = F(std::sin(yaw));
-      *o++ = F(s.pan / kPi);
-      *o++ = F(s.tilt / (kPi / 2));
-      *o++ = F((s.zoom - 1.0) / zspan);
-      const agents::Detection& det = w.detection[a];
-      *o++ = det.valid ? 1.0f : 0.0f;
-      *o++ = F(det.valid ? 2.0 * det.u / c.agent.camera.width_px - 1.0 : 0.0);
-      *o++ = F(det.valid ? 2.0 * det.v / c.agent.camera.height_px - 1.0 : 0.0);
-      *o++ = F(det.valid ? std::clamp(std::log(std::max(det.w_px, 1e-3) / c.reward.box_ref_px),
-                                      -3.0, 3.0) / 3.0
-                         : 0.0);
-    }
-    const target::TargetState& t = w.target.state();
-    for (int k = 0; k < 3; ++k) *o++ = F(t.p_W[k] / L);
-    for (int k = 0; k < 3; ++k) *o++ = F(t.v_W[k] / 6.0);
-    const agents::AgentView& v = w.view[i];
-    *o++ = v.tri.valid ? 1.0f : 0.0f;
-    for (int k = 0; k < 3; ++k)
-      *o++ = F(v.tri.valid ? (v.tri.p_WT[k] - w.agents[i].p_W[k]) / L : 0.0);
-    *o++ = F(v.tri.valid ? std::clamp(std::log10(std::max(v.tri.sqrt_trace, 1e-9)), -2.0, 2.0) / 2.0
-                         : 0.0);
-    *o++ = F(static_cast<double>(w.step) / c.EpisodeSteps());
-    for (int m = 0; m < n - 1; ++m)
-      *o++ = F(std::min(v.mates[m].aoi_s / c.observation.aoi_scale_s, c.observation.aoi_clip));
-    DATRI_ASSERT(o - (state + static_cast<std::size_t>(i) * state_dim_) == state_dim_,
-                 "state layout mismatch");
-  }
+  const double elapsed = static_cast<double>(w.step) / config_.EpisodeSteps();
+  for (int i = 0; i < config_.num_agents; ++i)
+    EncodeGlobalState(config_, i, w.agents.data(), w.detection.data(), w.target.state(), w.view[i],
+                      elapsed, state + static_cast<std::size_t>(i) * state_dim_);
 }
 
 const agents::AgentView& VectorEnv::View(int e, int i) const { return worlds_[e]->view[i]; }
