@@ -29,7 +29,7 @@ trainer:
   actor_lr: 5.0e-4
   critic_lr: 5.0e-4
   entropy_coef: 0.005
-  num_threads: 2
+  num_threads: 1             # torch threads; on a shared 2-core machine 2 threads stall (6x slower)
 run:
   envs: 256
   steps: 5000

@@ -23,3 +23,25 @@ if(DATRI_WITH_TORCH)
   gtest_discover_tests(trainer_torch_test PROPERTIES LABELS unit ENVIRONMENT OPENBLAS_NUM_THREADS=1
                        DISCOVERY_TIMEOUT 60)
 endif()
+
+# datri-train's run file (torch-free) and, with torch, MAPPO on the real vectorized environment.
+add_executable(trainer_run_test train_file_test.cc)
+datri_target_defaults(trainer_run_test)
+target_compile_definitions(trainer_run_test PRIVATE DATRI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(trainer_run_test PRIVATE datri_train_run GTest::gtest_main)
+gtest_discover_tests(trainer_run_test PROPERTIES LABELS unit)
+
+if(DATRI_WITH_TORCH)
+  add_executable(trainer_vec_training_test vec_env_training_test.cc)
+  datri_target_defaults(trainer_vec_training_test)
+  target_link_libraries(trainer_vec_training_test PRIVATE datri_train_run datri_trainer_core
+                        GTest::gtest_main)
+  gtest_discover_tests(trainer_vec_training_test PROPERTIES LABELS unit
+                       ENVIRONMENT OPENBLAS_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+endif()
+
+if(DATRI_WITH_TORCH)
+  add_test(NAME trainer_datri_train_tool
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/datri_train_tool_test.sh $<TARGET_FILE:datri-train>)
+  set_tests_properties(trainer_datri_train_tool PROPERTIES LABELS unit TIMEOUT 120)
+endif()

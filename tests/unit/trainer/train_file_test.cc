@@ -1,0 +1,128 @@
+// datri-train's run file: every error names the full dotted field path, unknown keys are
+// rejected at every level, and the shipped condition configs load and differ from noisy.yaml in
+// exactly the setting their condition names.
+#include "trainer/tools/train_run.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "agents/core/base/config_error.h"
+
+namespace datri::trainer {
+namespace {
+
+std::string FieldOf(const std::string& yaml) {
+  try {
+    LoadTrainFile(YAML::Load(yaml));
+  } catch (const ConfigError& e) {
+    return e.field();
+  }
+  return "<no error>";
+}
+
+TEST(TrainFile, ErrorsNameTheField) {
+  EXPECT_EQ(FieldOf("bogus: 1"), "bogus");
+  EXPECT_EQ(FieldOf("trainer: {rollout_length: 0}"), "trainer.rollout_length");
+  EXPECT_EQ(FieldOf("trainer: {rollout_lenght: 64}"), "trainer.rollout_lenght");
+  EXPECT_EQ(FieldOf("trainer: {rollout_length: 64, sequence_length: 30}"),
+            "trainer.sequence_length");
+  EXPECT_EQ(FieldOf("trainer: {architecture: lstm}"), "trainer.architecture");
+  EXPECT_EQ(FieldOf("trainer: {actor_lr: fast}"), "trainer.actor_lr");
+  EXPECT_EQ(FieldOf("env: {observation: {stack_k: 9}}"), "env.observation.stack_k");
+  EXPECT_EQ(FieldOf("env: {observation: {stack_kk: 2}}"), "env.observation.stack_kk");
+  EXPECT_EQ(FieldOf("env: {num_agents: 7}"), "env.num_agents");
+  EXPECT_EQ(FieldOf("env: {estimator: {covariance_model: angular}}"),
+            "env.estimator.covariance_model");
+  EXPECT_EQ(FieldOf("env: {reward: {path: clean}}"), "env.reward.path");
+  EXPECT_EQ(FieldOf("env: {curriculum: {step_scale: 0}}"), "env.curriculum.step_scale");
+  EXPECT_EQ(FieldOf("run: {envs: 0}"), "run.envs");
+  EXPECT_EQ(FieldOf("run: {wall_s: -1}"), "run.wall_s");
+  EXPECT_EQ(FieldOf("run: {budget: 3}"), "run.budget");
+  EXPECT_EQ(FieldOf("run: {steps: many}"), "run.steps");
+}
+
+TEST(TrainFile, ReadsAllThreeSections) {
+  const TrainFile t = LoadTrainFile(YAML::Load(
+      "env: {observation: {use_aoi: false}, curriculum: {step_scale: 0.5}}\n"
+      "trainer: {architecture: mlp, rollout_length: 32, sequence_length: 16}\n"
+      "run: {envs: 4096, steps: 123, wall_s: 60, checkpoint_every: 3, env_threads: 2}\n"));
+  EXPECT_FALSE(t.env.observation.use_aoi);
+  EXPECT_EQ(t.env.curriculum.step_scale, 0.5);
+  EXPECT_EQ(t.trainer.architecture, "mlp");
+  EXPECT_EQ(t.trainer.rollout_length, 32);
+  EXPECT_EQ(t.run.envs, 4096);
+  EXPECT_EQ(t.run.steps, 123);
+  EXPECT_EQ(t.run.wall_s, 60.0);
+  EXPECT_EQ(t.run.checkpoint_every, 3);
+  EXPECT_EQ(t.run.env_threads, 2);
+  // An empty file is the defaults.
+  const TrainFile d = LoadTrainFile(YAML::Load(""));
+  EXPECT_EQ(d.run.envs, 1024);
+  EXPECT_TRUE(d.env.observation.use_aoi);
+}
+
+// The five conditions: each differs from noisy.yaml in its own setting(s) only (compared
+// through the canonical TrainConfig text and the env summary line).
+TEST(TrainFile, ShippedConditionsDifferOnlyInTheirSetting) {
+  const std::string dir = DATRI_SOURCE_DIR "/trainer/configs/";
+  const TrainFile noisy = LoadTrainFileFromPath(dir + "noisy.yaml");
+  EXPECT_EQ(noisy.env.reward.path, agents::RewardPath::kPerception);
+  EXPECT_TRUE(noisy.env.observation.use_aoi);
+  EXPECT_EQ(noisy.env.estimator.covariance_model, estimator::CovarianceModel::kMultiSource);
+  EXPECT_EQ(noisy.trainer.architecture, "gru");
+  EXPECT_EQ(noisy.env.observation.stack_k, 1);
+
+  TrainFile t = LoadTrainFileFromPath(dir + "clean.yaml");
+  EXPECT_EQ(t.env.reward.path, agents::RewardPath::kPrivileged);
+  t.env.reward.path = noisy.env.reward.path;
+  EXPECT_EQ(SummarizeEnvConfig(t.env), SummarizeEnvConfig(noisy.env));
+  EXPECT_EQ(TrainConfigToYaml(t.trainer), TrainConfigToYaml(noisy.trainer));
+
+  t = LoadTrainFileFromPath(dir + "no_aoi.yaml");
+  EXPECT_FALSE(t.env.observation.use_aoi);
+  t.env.observation.use_aoi = true;
+  EXPECT_EQ(SummarizeEnvConfig(t.env), SummarizeEnvConfig(noisy.env));
+  EXPECT_EQ(TrainConfigToYaml(t.trainer), TrainConfigToYaml(noisy.trainer));
+
+  t = LoadTrainFileFromPath(dir + "angular_only.yaml");
+  EXPECT_EQ(t.env.estimator.covariance_model, estimator::CovarianceModel::kAngularOnly);
+  t.env.estimator.covariance_model = noisy.env.estimator.covariance_model;
+  EXPECT_EQ(SummarizeEnvConfig(t.env), SummarizeEnvConfig(noisy.env));
+  EXPECT_EQ(TrainConfigToYaml(t.trainer), TrainConfigToYaml(noisy.trainer));
+
+  t = LoadTrainFileFromPath(dir + "mlp_stacked.yaml");
+  EXPECT_EQ(t.trainer.architecture, "mlp");
+  EXPECT_EQ(t.trainer.mlp_width, 256);
+  EXPECT_EQ(t.trainer.mlp_layers, 3);
+  EXPECT_EQ(t.env.observation.stack_k, 4);
+  EXPECT_EQ(t.env.observation.stack_skip, 10);
+  t.trainer.architecture = "gru";
+  t.env.observation.stack_k = 1;
+  EXPECT_EQ(SummarizeEnvConfig(t.env), SummarizeEnvConfig(noisy.env));
+  EXPECT_EQ(TrainConfigToYaml(t.trainer), TrainConfigToYaml(noisy.trainer));
+}
+
+TEST(TrainFile, CurveCsvHasOneColumnPerValue) {
+  std::ostringstream os;
+  WriteCurveHeader(os);
+  CurveRow r;
+  r.update = 2;
+  r.global_step = 128;
+  r.env_steps = 128 * 64;
+  r.levels[3] = 0.25;
+  WriteCurveRow(os, r);
+  std::istringstream is(os.str());
+  std::string header, row;
+  std::getline(is, header);
+  std::getline(is, row);
+  auto count = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
+  EXPECT_EQ(count(header), 19 + kNumCurriculumDims);
+  EXPECT_EQ(count(header), count(row));
+  EXPECT_EQ(row.substr(0, 12), "2,128,8192,0");
+  EXPECT_NE(header.find("level_observation_noise"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace datri::trainer

@@ -1,0 +1,80 @@
+// MAPPO on the real vectorized environment (not a toy): at pinned curriculum level 0
+// (stationary target, clean observations, no delays, no dropout) a seeded short run improves the
+// mean per-step reward by a clear margin. Reference: the untrained policy's own first rollouts.
+// Also checks that the trainer drives the env's curriculum through SetGlobalStep in vector steps.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "trainer/core/env/vec_env.h"
+#include "trainer/core/trainer.h"
+#include "trainer/tools/train_run.h"
+
+namespace datri::trainer {
+namespace {
+
+// Measured (seed 7, 16 updates): mean per-step reward 0.101 over the first 3 updates -> 0.180
+// over the last 3 (margin 0.079; episode return 14.7 -> 26.2). Asserted with slack for other
+// platforms' floating-point differences.
+constexpr double kMargin = 0.04;
+
+EnvConfig EasyEnv() {
+  EnvConfig c;
+  c.curriculum.pinned_level = 0.0;
+  c.episode_s = 5.0;  // 150 steps: episodes end within the run
+  return c;
+}
+
+TrainConfig FastTrainer() {
+  TrainConfig t;
+  t.seed = 7;
+  t.num_threads = 1;  // ctest runs suites side by side
+  t.rollout_length = 32;
+  t.sequence_length = 16;
+  t.num_epochs = 4;
+  t.num_minibatches = 2;
+  t.actor_lr = 1e-3;
+  t.critic_lr = 1e-3;
+  return t;
+}
+
+TEST(VecEnvTraining, ShortRunImprovesTheRewardAtLevelZero) {
+  VectorEnv env(EasyEnv(), 64, 1);
+  Trainer trainer(FastTrainer(), env);
+  const int kUpdates = 16;
+  double first = 0.0, last = 0.0;
+  for (int u = 0; u < kUpdates; ++u) {
+    const UpdateStats s = trainer.RunUpdate();
+    std::printf("update %2d reward %.4f episodes %d return %.2f valid %.3f kl %.4f %.2fs\n", u,
+                s.mean_reward, s.episodes, s.episode_return, s.valid_triangulation_rate,
+                s.approx_kl, s.seconds);
+    if (u < 3) first += s.mean_reward / 3.0;
+    if (u >= kUpdates - 3) last += s.mean_reward / 3.0;
+  }
+  std::printf("mean reward first 3 updates %.4f, last 3 %.4f, margin %.4f\n", first, last,
+              last - first);
+  EXPECT_GT(last - first, kMargin);
+}
+
+// The curriculum follows the trainer's counter in vector steps (one Step of every world):
+// after k updates of T steps the levels are LevelsAt(k*T), independent of the number of worlds.
+TEST(VecEnvTraining, TrainerDrivesTheCurriculumInVectorSteps) {
+  EnvConfig ec;
+  ec.curriculum.step_scale = 1e-3;  // last ramp ends at global step 200
+  VectorEnv venv(ec, 8, 1);
+  TimedEnv env(venv);
+  TrainConfig tc = FastTrainer();
+  tc.num_epochs = 1;
+  Trainer trainer(tc, env);
+  for (int u = 0; u < 3; ++u) {
+    trainer.RunUpdate();
+    const std::int64_t expected = static_cast<std::int64_t>(u) * tc.rollout_length;
+    EXPECT_EQ(env.last_global_step(), expected);
+    const CurriculumLevels want = LevelsAt(ec.curriculum, static_cast<double>(expected));
+    for (int d = 0; d < kNumCurriculumDims; ++d) EXPECT_DOUBLE_EQ(venv.levels()[d], want[d]);
+  }
+  EXPECT_EQ(trainer.global_step(), 3LL * tc.rollout_length * 8);
+}
+
+}  // namespace
+}  // namespace datri::trainer
