@@ -4,7 +4,7 @@
   compare_metrics.py [--tol F] LOOPBACK.json LOOPBACK2.json LAN.json
 
 Exact: the number of episodes and the steps of every episode (same seed and scenario: the
-episode schedule does not depend on the network). Within tolerance: the aggregate means. The
+episode schedule does not depend on the network). Within tolerance: the means over the episodes. The
 distributed system runs on the wall clock, so two loopback runs of the same seed already differ
 (which packet makes it into which step); the allowed difference of a metric is
     tol * (2 * |loopback - loopback2| + floor + rel * |loopback|)
@@ -26,6 +26,12 @@ BOUNDS = {
 }
 
 
+def episode_mean(run, m):
+    """Mean of a metric over the run's episodes (RMSE over the episodes that have one)."""
+    vals = [e[m] for e in run["episodes"] if m != "rmse_m" or e.get("has_rmse", True)]
+    return sum(vals) / len(vals) if vals else None
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tol", type=float, default=1.0)
@@ -42,7 +48,7 @@ def main():
     ok &= same
     print(f"{'metric':<18}{'loopback':>10}{'loopback2':>11}{'lan':>10}{'|lan-lo|':>10}{'allowed':>10}")
     for m, (floor, rel) in BOUNDS.items():
-        r, r2, l = (x["aggregate"][m]["mean"] for x in (ref, ref2, lan))
+        r, r2, l = (episode_mean(x, m) for x in (ref, ref2, lan))
         if r is None or l is None:
             print(f"{m:<18} missing")
             continue

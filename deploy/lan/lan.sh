@@ -273,7 +273,7 @@ run_system() {
       ns=$(host_ns "$h")
       mapfile -t envs < <(dds_env "$h" "$v" "$disc" "$role" "$dir")
     fi
-    ip netns exec "$ns" env "${envs[@]}" "$@" > "$dir/$name.log" 2>&1 &
+    ip netns exec "$ns" env "${envs[@]}" DATRI_DDS_DOMAIN=77 "$@" > "$dir/$name.log" 2>&1 &
     pids+=($!); names+=("$name")
   }
   if [[ $mode == loopback ]]; then

@@ -84,8 +84,11 @@ def main():
     print("| run | RMSE (m) | tri valid % | visibility % | conv. steps | coll. % | track loss |")
     print("|---|---|---|---|---|---|---|")
     for name, r in runs.items():
-        g = r["metrics"]["aggregate"]
-        f = lambda k: g[k]["mean"] if g[k]["mean"] is not None else float("nan")
+        eps = r["metrics"]["episodes"]
+
+        def f(k):
+            v = [e[k] for e in eps if k != "rmse_m" or e.get("has_rmse", True)]
+            return sum(v) / len(v) if v else float("nan")
         print(f"| {name} | {f('rmse_m'):.3f} | {f('tri_valid_pct'):.1f} | "
               f"{f('visibility_pct'):.1f} | {f('convergence_steps'):.1f} | "
               f"{f('collisions_pct'):.2f} | {f('track_loss'):.1f} |")
