@@ -29,7 +29,8 @@ if(TARGET datri_lan_peer AND TARGET datri-target AND TARGET datri-agent AND TARG
   add_test(NAME e2e_lan_cyclonedds
            COMMAND ${_lan_test} ${CMAKE_BINARY_DIR} check ${_lan_scenario} -d cyclonedds ${_lan_sets})
   add_test(NAME e2e_lan_mixed
-           COMMAND ${_lan_test} ${CMAKE_BINARY_DIR} check ${_lan_scenario} -d mixed ${_lan_sets})
+           COMMAND ${_lan_test} ${CMAKE_BINARY_DIR} check ${_lan_scenario} -d mixed -D unicast
+                   ${_lan_sets})  # multicast mixed: Fast DDS 2.9 assertion, see README
   add_test(NAME e2e_lan_unicast
            COMMAND ${_lan_test} ${CMAKE_BINARY_DIR} check ${_lan_scenario} -d cyclonedds -D unicast
                    ${_lan_sets})
