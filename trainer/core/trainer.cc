@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 
 #include "agents/core/base/config_error.h"
@@ -141,17 +142,25 @@ struct SurrogateOut {
   torch::Tensor loss, clip_fraction, approx_kl;
 };
 
+// Mean over the valid entries: mask undefined = every entry (plain mean), else 1/0 weights.
+torch::Tensor MaskedMean(const torch::Tensor& x, const torch::Tensor& mask) {
+  if (!mask.defined()) return x.mean();
+  return (x * mask).sum() / mask.sum().clamp_min(1.0);
+}
+
 SurrogateOut Surrogate(const torch::Tensor& logp_new, const torch::Tensor& logp_old,
-                       const torch::Tensor& adv, double clip) {
-  const torch::Tensor log_ratio = logp_new - logp_old;
+                       const torch::Tensor& adv, double clip, const torch::Tensor& mask = {}) {
+  // Padded entries get log ratio 0 (ratio 1) so they cannot overflow; the mean skips them.
+  const torch::Tensor log_ratio =
+      mask.defined() ? (logp_new - logp_old) * mask : logp_new - logp_old;
   const torch::Tensor ratio = torch::exp(log_ratio);
   const torch::Tensor s1 = ratio * adv;
   const torch::Tensor s2 = torch::clamp(ratio, 1.0 - clip, 1.0 + clip) * adv;
   SurrogateOut o;
-  o.loss = -torch::min(s1, s2).mean();
+  o.loss = -MaskedMean(torch::min(s1, s2), mask);
   torch::NoGradGuard guard;
-  o.clip_fraction = ((ratio - 1.0).abs() > clip).to(torch::kFloat32).mean();
-  o.approx_kl = ((ratio - 1.0) - log_ratio).mean();
+  o.clip_fraction = MaskedMean(((ratio - 1.0).abs() > clip).to(torch::kFloat32), mask);
+  o.approx_kl = MaskedMean((ratio - 1.0) - log_ratio, mask);
   return o;
 }
 
@@ -195,7 +204,7 @@ void TensorToVec(const torch::Tensor& t, std::vector<T>& v, const char* what) {
 }  // namespace
 
 struct Trainer::Impl {
-  Impl(const TrainConfig& c, VecEnv& e) : cfg(c), env(e), spec(e.Spec()) {
+  Impl(const TrainConfig& c, VecEnv* e, const EnvSpec& sp) : cfg(c), env(e), spec(sp) {
     Validate(cfg);
     if (spec.num_envs < 1 || spec.num_agents < 1 || spec.obs_dim < 1 || spec.state_dim < 1 ||
         spec.action_dim != kActionDim)
@@ -215,7 +224,7 @@ struct Trainer::Impl {
     T = cfg.rollout_length;
     L = cfg.sequence_length;
     const int chunks = (T / L) * B;
-    if (cfg.num_minibatches > chunks)
+    if (env && cfg.num_minibatches > chunks)
       throw ConfigError("trainer.num_minibatches",
                         "value " + std::to_string(cfg.num_minibatches) + " exceeds the " +
                             std::to_string(chunks) + " sequence chunks of a rollout");
@@ -258,11 +267,11 @@ struct Trainer::Impl {
     buf_h.assign(TB * H, 0.0f);
     buf_adv.assign(TB, 0.0f);
     buf_ret.assign(TB, 0.0f);
-    ResetEnvs(cfg.seed);
+    if (env) ResetEnvs(cfg.seed);
   }
 
   void ResetEnvs(std::uint64_t seed) {
-    env.Reset(seed, cur_obs.data(), cur_state.data());
+    env->Reset(seed, cur_obs.data(), cur_state.data());
     std::fill(cur_h.begin(), cur_h.end(), 0.0f);
     std::fill(cur_start.begin(), cur_start.end(), 1.0f);
   }
@@ -337,7 +346,7 @@ struct Trainer::Impl {
       out.truncated = env_trunc.data();
       out.final_state = final_state.data();
       out.episode = env_episode.data();
-      env.Step(env_actions.data(), out);
+      env->Step(env_actions.data(), out);
 
       bool any_trunc = false;
       for (int e = 0; e < N; ++e) any_trunc = any_trunc || (env_trunc[e] && !env_term[e]);
@@ -395,8 +404,31 @@ struct Trainer::Impl {
     return y.reshape(out).contiguous();
   }
 
+  // Chunks of one update on the CPU: [L, C, ...] (h0 [C, H]); ret and val_old in return units.
+  // mask [L, C] marks valid steps (undefined: all valid, the rollout case).
+  struct Batch {
+    torch::Tensor obs, state, act, logp_old, start, adv, ret, val_old, h0, mask;
+  };
+
+  // The rollout buffers as a batch (chunk index k*B + b).
   void Optimize(UpdateStats& st) {
     if (cfg.value_normalization) ret_rms.Update(buf_ret.data(), static_cast<int64_t>(T) * B);
+    const int64_t K = T / L;
+    Batch b;
+    b.obs = Chunk(Blob(buf_obs, {T, B, O}));
+    b.state = Chunk(Blob(buf_state, {T, B, S}));
+    b.act = Chunk(Blob(buf_act, {T, B, kActionDim}));
+    b.logp_old = Chunk(Blob(buf_logp, {T, B}));
+    b.start = Chunk(Blob(buf_start, {T, B}));
+    b.adv = Chunk(Blob(buf_adv, {T, B}));
+    b.ret = Chunk(Blob(buf_ret, {T, B}));
+    b.val_old = Chunk(Blob(buf_val, {T, B}));
+    if (H > 0) b.h0 = Blob(buf_h, {K, L, B, H}).select(1, 0).reshape({K * B, H}).contiguous();
+    OptimizeBatch(b, cfg.num_minibatches, st);
+  }
+
+  // PPO epochs over a batch of chunks (shared by RunUpdate and UpdateFromSequences).
+  void OptimizeBatch(const Batch& b, int num_minibatches, UpdateStats& st) {
     double lr_frac = 1.0;
     if (cfg.lr_decay)
       lr_frac = std::max(0.0, 1.0 - static_cast<double>(updates) / cfg.total_updates);
@@ -406,15 +438,16 @@ struct Trainer::Impl {
       static_cast<torch::optim::AdamOptions&>(g.options()).lr(cfg.critic_lr * lr_frac);
     st.actor_lr = cfg.actor_lr * lr_frac;
 
-    const int64_t K = T / L;
-    const torch::Tensor obs = Chunk(Blob(buf_obs, {T, B, O})).to(device);
-    const torch::Tensor state = Chunk(Blob(buf_state, {T, B, S})).to(device);
-    const torch::Tensor act = Chunk(Blob(buf_act, {T, B, kActionDim})).to(device);
-    const torch::Tensor logp_old = Chunk(Blob(buf_logp, {T, B})).to(device);
-    const torch::Tensor start = Chunk(Blob(buf_start, {T, B})).to(device);
-    const torch::Tensor adv_all = Chunk(Blob(buf_adv, {T, B})).to(device);
-    torch::Tensor ret = Chunk(Blob(buf_ret, {T, B}));
-    torch::Tensor val_old = Chunk(Blob(buf_val, {T, B}));
+    const torch::Tensor obs = b.obs.to(device);
+    const torch::Tensor state = b.state.to(device);
+    const torch::Tensor act = b.act.to(device);
+    const torch::Tensor logp_old = b.logp_old.to(device);
+    const torch::Tensor start = b.start.to(device);
+    const torch::Tensor adv_all = b.adv.to(device);
+    const bool masked = b.mask.defined();
+    const torch::Tensor mask_all = masked ? b.mask.to(device) : torch::Tensor();
+    torch::Tensor ret = b.ret;
+    torch::Tensor val_old = b.val_old;
     if (cfg.value_normalization) {
       const float m = static_cast<float>(ret_rms.mean()[0]);
       const float s = ret_rms.StdFloat()[0];
@@ -423,14 +456,14 @@ struct Trainer::Impl {
     }
     ret = ret.to(device);
     val_old = val_old.to(device);
+    const int64_t chunks = obs.size(1);
     torch::Tensor h0;
     if (H > 0) {
-      h0 = Blob(buf_h, {K, L, B, H}).select(1, 0).reshape({K * B, H}).contiguous().to(device);
+      h0 = b.h0.to(device);
     } else {
-      h0 = torch::zeros({K * B, 0}, torch::TensorOptions().device(device));
+      h0 = torch::zeros({chunks, 0}, torch::TensorOptions().device(device));
     }
-    const int64_t chunks = K * B;
-    const int M = cfg.num_minibatches;
+    const int M = num_minibatches;
     double pl = 0, vl = 0, ent = 0, kl = 0, cf = 0;
     int count = 0;
     for (int epoch = 0; epoch < cfg.num_epochs; ++epoch) {
@@ -443,11 +476,24 @@ struct Trainer::Impl {
                             h0.index_select(0, idx));
         const torch::Tensor logp = LogProb(act.index_select(1, idx), mean, actor->log_std);
         torch::Tensor adv = adv_all.index_select(1, idx);
-        if (cfg.normalize_advantages) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+        const torch::Tensor mask = masked ? mask_all.index_select(1, idx) : torch::Tensor();
+        if (cfg.normalize_advantages) {
+          if (masked) {
+            const torch::Tensor n = mask.sum();
+            const torch::Tensor mu = (adv * mask).sum() / n.clamp_min(1.0);
+            const torch::Tensor var = ((adv - mu) * mask).pow(2).sum() / (n - 1.0).clamp_min(1.0);
+            adv = (adv - mu) / (var.sqrt() + 1e-8) * mask;
+          } else {
+            adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+          }
+        }
         const torch::Tensor logp_old_mb = logp_old.index_select(1, idx);
-        if (epoch == 0 && m == 0)
-          st.initial_max_abs_log_ratio = (logp - logp_old_mb).abs().max().item<double>();
-        const SurrogateOut s = Surrogate(logp, logp_old_mb, adv, cfg.clip_ratio);
+        if (epoch == 0 && m == 0) {
+          torch::Tensor d = (logp - logp_old_mb).abs();
+          if (masked) d = d * mask;
+          st.initial_max_abs_log_ratio = d.max().item<double>();
+        }
+        const SurrogateOut s = Surrogate(logp, logp_old_mb, adv, cfg.clip_ratio, mask);
         const torch::Tensor entropy = (0.5 + 0.5 * kLog2Pi + actor->log_std).sum();
         const torch::Tensor actor_loss = s.loss - cfg.entropy_coef * entropy;
         actor_opt->zero_grad();
@@ -463,7 +509,7 @@ struct Trainer::Impl {
           const torch::Tensor vc = vo + (v - vo).clamp(-cfg.value_clip, cfg.value_clip);
           err = torch::max(err, (vc - target).pow(2));
         }
-        const torch::Tensor value_loss = 0.5 * err.mean();
+        const torch::Tensor value_loss = 0.5 * MaskedMean(err, mask);
         critic_opt->zero_grad();
         (cfg.value_coef * value_loss).backward();
         torch::nn::utils::clip_grad_norm_(critic->parameters(), cfg.max_grad_norm);
@@ -490,7 +536,8 @@ struct Trainer::Impl {
     actor->train();
     critic->train();
     // Curriculum hook: the env counts vector steps (one Step of every env), we count env steps.
-    env.SetGlobalStep(global_step / N);
+    if (!env) throw std::logic_error("Trainer::RunUpdate: this trainer has no env");
+    env->SetGlobalStep(global_step / N);
     Collect(st);
     const auto t1 = std::chrono::steady_clock::now();
     st.rollout_seconds = std::chrono::duration<double>(t1 - t0).count();
@@ -501,6 +548,273 @@ struct Trainer::Impl {
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.fps = static_cast<double>(T) * N / std::max(st.seconds, 1e-9);
     return st;
+  }
+
+  UpdateStats UpdateFromSequences(const std::vector<AgentSequence>& seqs,
+                                  std::vector<SequenceTargets>* targets) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (seqs.empty()) throw std::invalid_argument("UpdateFromSequences: no sequences");
+    const int Q = static_cast<int>(seqs.size());
+    std::vector<int> len(Q);
+    int max_len = 0;
+    std::int64_t total = 0;
+    for (int q = 0; q < Q; ++q) {
+      const AgentSequence& a = seqs[q];
+      const std::size_t n = a.log_probs.size();
+      auto bad = [&](const char* what) {
+        throw std::invalid_argument("UpdateFromSequences: sequence " + std::to_string(q) + ": " +
+                                    what);
+      };
+      if (n == 0) bad("empty");
+      if (a.obs.size() != n * O) bad("obs size is not steps x obs_dim");
+      if (a.actions.size() != n * kActionDim) bad("actions size is not steps x 7");
+      if (a.rewards.size() != n) bad("rewards size is not steps");
+      if (a.states.size() != n * S) bad("states size is not steps x state_dim");
+      if (!a.final_state.empty() && a.final_state.size() != static_cast<std::size_t>(S))
+        bad("final_state size is not state_dim");
+      len[q] = static_cast<int>(n);
+      max_len = std::max(max_len, len[q]);
+      total += len[q];
+    }
+    UpdateStats st;
+    actor->train();
+    critic->train();
+    torch::NoGradGuard no_grad;
+    // States: update the running statistics, then normalise (as Collect does per step).
+    std::vector<float> states_n(static_cast<std::size_t>(total) * S);
+    std::vector<float> final_n(static_cast<std::size_t>(Q) * S);
+    {
+      std::vector<float> raw(states_n.size()), fin(final_n.size());
+      std::size_t off = 0;
+      for (int q = 0; q < Q; ++q) {
+        std::copy(seqs[q].states.begin(), seqs[q].states.end(), raw.begin() + off);
+        off += seqs[q].states.size();
+        const std::vector<float>& f = seqs[q].final_state;
+        if (!f.empty()) std::copy(f.begin(), f.end(), fin.begin() + static_cast<long>(q) * S);
+        else std::copy(seqs[q].states.end() - S, seqs[q].states.end(), fin.begin() + static_cast<long>(q) * S);
+      }
+      if (cfg.normalize_states) state_rms.Update(raw.data(), total);
+      NormalizeInto(state_rms, cfg.normalize_states, raw.data(), states_n.data(),
+                    static_cast<int>(total));
+      NormalizeInto(state_rms, cfg.normalize_states, fin.data(), final_n.data(), Q);
+    }
+    // Observations: frozen normalisation (the deployed agents' statistics).
+    std::vector<float> obs_n(static_cast<std::size_t>(total) * O);
+    {
+      std::size_t off = 0;
+      for (int q = 0; q < Q; ++q) {
+        NormalizeInto(obs_rms, cfg.normalize_observations, seqs[q].obs.data(), &obs_n[off], len[q]);
+        off += static_cast<std::size_t>(len[q]) * O;
+      }
+    }
+    // Time-major padded views [max_len, Q, ...] to run the actor over every sequence at once
+    // from zero hidden states; keep each step's input hidden state and the log-probabilities.
+    const torch::Tensor log_std = actor->log_std.detach().to(torch::kCPU);
+    std::vector<float> pad_obs(static_cast<std::size_t>(max_len) * Q * O, 0.0f);
+    std::vector<float> pad_act(static_cast<std::size_t>(max_len) * Q * kActionDim, 0.0f);
+    std::vector<std::int64_t> offset(Q, 0);
+    for (int q = 1; q < Q; ++q) offset[q] = offset[q - 1] + len[q - 1];
+    for (int q = 0; q < Q; ++q)
+      for (int t = 0; t < len[q]; ++t) {
+        std::memcpy(&pad_obs[(static_cast<std::size_t>(t) * Q + q) * O],
+                    &obs_n[static_cast<std::size_t>(offset[q] + t) * O], sizeof(float) * O);
+        std::memcpy(&pad_act[(static_cast<std::size_t>(t) * Q + q) * kActionDim],
+                    &seqs[q].actions[static_cast<std::size_t>(t) * kActionDim],
+                    sizeof(float) * kActionDim);
+      }
+    std::vector<float> seq_h(static_cast<std::size_t>(total) * H, 0.0f);  // input hidden per step
+    std::vector<float> seq_logp(static_cast<std::size_t>(total), 0.0f);
+    {
+      torch::Tensor h = torch::zeros({Q, H}, torch::TensorOptions().device(device));
+      for (int t = 0; t < max_len; ++t) {
+        const torch::Tensor o_t =
+            torch::from_blob(&pad_obs[static_cast<std::size_t>(t) * Q * O], {Q, O}).to(device);
+        if (H > 0) {
+          const torch::Tensor hc = h.to(torch::kCPU).contiguous();
+          for (int q = 0; q < Q; ++q)
+            if (t < len[q])
+              std::memcpy(&seq_h[static_cast<std::size_t>(offset[q] + t) * H],
+                          hc.data_ptr<float>() + static_cast<std::size_t>(q) * H, sizeof(float) * H);
+        }
+        torch::Tensor h_new;
+        const torch::Tensor mean = actor->Step(o_t, h, &h_new).to(torch::kCPU);
+        const torch::Tensor a_t =
+            torch::from_blob(&pad_act[static_cast<std::size_t>(t) * Q * kActionDim], {Q, kActionDim});
+        const torch::Tensor lp = LogProb(a_t, mean, log_std).contiguous();
+        for (int q = 0; q < Q; ++q)
+          if (t < len[q]) seq_logp[static_cast<std::size_t>(offset[q] + t)] = lp.data_ptr<float>()[q];
+        if (H > 0) h = h_new;
+      }
+    }
+    // Values, GAE per sequence.
+    const torch::Tensor v_all = Values(torch::from_blob(states_n.data(), {total, S}));
+    const torch::Tensor v_fin = Values(torch::from_blob(final_n.data(), {Q, S}));
+    std::vector<float> val(v_all.data_ptr<float>(), v_all.data_ptr<float>() + total);
+    std::vector<float> adv(static_cast<std::size_t>(total)), ret(static_cast<std::size_t>(total));
+    double reward_sum = 0.0, ret_sum = 0.0, len_sum = 0.0;
+    double max_lr = 0.0;
+    if (targets) targets->assign(static_cast<std::size_t>(Q), SequenceTargets{});
+    for (int q = 0; q < Q; ++q) {
+      const AgentSequence& a = seqs[q];
+      const int n = len[q];
+      const std::size_t o = static_cast<std::size_t>(offset[q]);
+      std::vector<std::uint8_t> term(static_cast<std::size_t>(n), 0), trunc(static_cast<std::size_t>(n), 0);
+      std::vector<float> trunc_v(static_cast<std::size_t>(n), 0.0f);
+      const float boot = a.terminated ? 0.0f : v_fin.data_ptr<float>()[q];
+      float last_v = boot;
+      if (a.terminated) term[n - 1] = 1;
+      else if (a.truncated) {
+        trunc[n - 1] = 1;
+        trunc_v[n - 1] = boot;
+      }
+      ComputeGae(n, 1, a.rewards.data(), &val[o], &last_v, term.data(), trunc.data(), trunc_v.data(),
+                 static_cast<float>(cfg.gamma), static_cast<float>(cfg.gae_lambda), &adv[o], &ret[o]);
+      double r = 0.0;
+      for (float x : a.rewards) r += x;
+      reward_sum += r;
+      if (a.terminated || a.truncated) {
+        ++st.episodes;
+        ret_sum += r;
+        len_sum += n;
+      }
+      if (a.starts_episode)
+        for (int t = 0; t < n; ++t)
+          max_lr = std::max(max_lr, static_cast<double>(std::abs(seq_logp[o + t] - a.log_probs[t])));
+      if (targets) {
+        SequenceTargets& tg = (*targets)[q];
+        tg.values.assign(val.begin() + static_cast<long>(o), val.begin() + static_cast<long>(o) + n);
+        tg.advantages.assign(adv.begin() + static_cast<long>(o), adv.begin() + static_cast<long>(o) + n);
+        tg.returns.assign(ret.begin() + static_cast<long>(o), ret.begin() + static_cast<long>(o) + n);
+        tg.log_probs.assign(seq_logp.begin() + static_cast<long>(o),
+                            seq_logp.begin() + static_cast<long>(o) + n);
+        tg.bootstrap_value = boot;
+      }
+    }
+    st.sequence_max_abs_log_ratio = max_lr;
+    st.mean_reward = reward_sum / static_cast<double>(total);
+    if (st.episodes > 0) {
+      st.episode_return = ret_sum / st.episodes;
+      st.episode_length = len_sum / st.episodes;
+    }
+    if (cfg.value_normalization) ret_rms.Update(ret.data(), total);
+
+    // Chunks of L steps per sequence (the last one padded and masked).
+    std::vector<int> chunk_seq, chunk_t0;
+    for (int q = 0; q < Q; ++q)
+      for (int t = 0; t < len[q]; t += L) {
+        chunk_seq.push_back(q);
+        chunk_t0.push_back(t);
+      }
+    const int Cn = static_cast<int>(chunk_seq.size());
+    auto zeros = [&](std::vector<int64_t> sizes) { return torch::zeros(sizes, torch::kFloat32); };
+    Batch b;
+    b.obs = zeros({L, Cn, O});
+    b.state = zeros({L, Cn, S});
+    b.act = zeros({L, Cn, kActionDim});
+    b.logp_old = zeros({L, Cn});
+    b.start = zeros({L, Cn});
+    b.adv = zeros({L, Cn});
+    b.ret = zeros({L, Cn});
+    b.val_old = zeros({L, Cn});
+    b.mask = zeros({L, Cn});
+    b.h0 = zeros({Cn, H});
+    float* p_obs = b.obs.data_ptr<float>();
+    float* p_state = b.state.data_ptr<float>();
+    float* p_act = b.act.data_ptr<float>();
+    float* p_logp = b.logp_old.data_ptr<float>();
+    float* p_start = b.start.data_ptr<float>();
+    float* p_adv = b.adv.data_ptr<float>();
+    float* p_ret = b.ret.data_ptr<float>();
+    float* p_val = b.val_old.data_ptr<float>();
+    float* p_mask = b.mask.data_ptr<float>();
+    float* p_h0 = b.h0.data_ptr<float>();
+    for (int c = 0; c < Cn; ++c) {
+      const int q = chunk_seq[c], t0 = chunk_t0[c];
+      const std::size_t o = static_cast<std::size_t>(offset[q]);
+      if (H > 0)
+        std::memcpy(p_h0 + static_cast<std::size_t>(c) * H, &seq_h[(o + t0) * H], sizeof(float) * H);
+      for (int l = 0; l < L && t0 + l < len[q]; ++l) {
+        const std::size_t i = o + t0 + l;          // step in the flat arrays
+        const std::size_t j = static_cast<std::size_t>(l) * Cn + c;  // entry in the batch
+        std::memcpy(p_obs + j * O, &obs_n[i * O], sizeof(float) * O);
+        std::memcpy(p_state + j * S, &states_n[i * S], sizeof(float) * S);
+        std::memcpy(p_act + j * kActionDim, &seqs[q].actions[static_cast<std::size_t>(t0 + l) * kActionDim],
+                    sizeof(float) * kActionDim);
+        p_logp[j] = seqs[q].log_probs[static_cast<std::size_t>(t0 + l)];
+        p_start[j] = (t0 + l == 0) ? 1.0f : 0.0f;
+        p_adv[j] = adv[i];
+        p_ret[j] = ret[i];
+        p_val[j] = val[i];
+        p_mask[j] = 1.0f;
+      }
+    }
+    {
+      // OptimizeBatch needs gradients.
+      at::AutoGradMode grad(true);
+      OptimizeBatch(b, std::min(cfg.num_minibatches, Cn), st);
+    }
+    global_step += total / std::max(1, spec.num_agents);
+    ++updates;
+    st.update = updates;
+    st.global_step = global_step;
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    st.fps = static_cast<double>(total) / std::max(1, spec.num_agents) / std::max(st.seconds, 1e-9);
+    return st;
+  }
+
+  void LoadActorFile(const agents::PolicyFile& f) {
+    auto fail = [&](const std::string& what) {
+      throw std::runtime_error("LoadActor: policy file " + what);
+    };
+    if (f.architecture != cfg.architecture) fail("architecture differs from the trainer's");
+    if (f.activation != cfg.activation) fail("activation differs from the trainer's");
+    if (f.obs_dim != O) fail("obs_dim " + std::to_string(f.obs_dim) + " != " + std::to_string(O));
+    if (f.hidden_size != H) fail("hidden_size differs from the trainer's");
+    if (f.encoder_layers != static_cast<int>(actor->encoder.size()))
+      fail("encoder_layers differs from the trainer's");
+    const agents::PolicyFile mine = MakeFile();
+    torch::NoGradGuard guard;
+    auto params = ActorParamsByName();
+    for (const auto& t : mine.tensors) {
+      const agents::PolicyTensor& src = f.Tensor(t.name);
+      if (src.shape != t.shape) fail("tensor " + t.name + " has another shape");
+      torch::Tensor& dst = *params.at(t.name);
+      const torch::Tensor v =
+          torch::from_blob(const_cast<float*>(src.data.data()), dst.sizes(), torch::kFloat32);
+      dst.copy_(v.to(dst.device()));
+    }
+    if (cfg.normalize_observations) {
+      std::vector<double> ser(static_cast<std::size_t>(1 + 2 * O));
+      ser[0] = 1.0;
+      for (int i = 0; i < O; ++i) {
+        const double mu = f.obs_mean.empty() ? 0.0 : f.obs_mean[i];
+        const double sd = f.obs_mean.empty() ? 1.0 : f.obs_std[i];
+        ser[1 + i] = mu;
+        ser[1 + O + i] = std::max(sd * sd - 1e-8, 0.0);
+      }
+      obs_rms.Deserialize(ser);
+    } else if (!f.obs_mean.empty()) {
+      fail("has observation normalisation but the trainer's normalize_observations is off");
+    }
+    updates = f.policy_version;
+  }
+
+  std::map<std::string, torch::Tensor*> ActorParamsByName() {
+    std::map<std::string, torch::Tensor*> m;
+    for (std::size_t i = 0; i < actor->encoder.size(); ++i) {
+      m["encoder." + std::to_string(i) + ".weight"] = &actor->encoder[i]->weight;
+      m["encoder." + std::to_string(i) + ".bias"] = &actor->encoder[i]->bias;
+    }
+    if (actor->recurrent) {
+      m["gru.weight_ih"] = &actor->gru->weight_ih;
+      m["gru.weight_hh"] = &actor->gru->weight_hh;
+      m["gru.bias_ih"] = &actor->gru->bias_ih;
+      m["gru.bias_hh"] = &actor->gru->bias_hh;
+    }
+    m["head.weight"] = &actor->head->weight;
+    m["head.bias"] = &actor->head->bias;
+    m["log_std"] = &actor->log_std;
+    return m;
   }
 
   void Save(const std::string& path) const {
@@ -527,7 +841,7 @@ struct Trainer::Impl {
     ar.write("cur_h", VecTensor(cur_h, torch::kFloat32));
     ar.write("cur_start", VecTensor(cur_start, torch::kFloat32));
     std::string env_bytes;
-    const bool has_env = env.SaveState(&env_bytes);
+    const bool has_env = env && env->SaveState(&env_bytes);
     std::vector<std::uint8_t> eb(env_bytes.begin(), env_bytes.end());
     ar.write("env_state_valid", torch::tensor(std::vector<int64_t>{has_env ? 1 : 0}, torch::kInt64));
     ar.write("env_state", VecTensor(eb, torch::kUInt8));
@@ -597,14 +911,14 @@ struct Trainer::Impl {
     if (valid.item<int64_t>() == 1) {
       std::vector<std::uint8_t> eb(static_cast<std::size_t>(env_state.numel()));
       TensorToVec(env_state, eb, "env_state");
-      restored = env.LoadState(std::string_view(reinterpret_cast<const char*>(eb.data()), eb.size()));
+      restored = env && env->LoadState(std::string_view(reinterpret_cast<const char*>(eb.data()), eb.size()));
     }
     if (restored) {
       TensorToVec(read("cur_obs"), cur_obs, "cur_obs");
       TensorToVec(read("cur_state"), cur_state, "cur_state");
       TensorToVec(read("cur_h"), cur_h, "cur_h");
       TensorToVec(read("cur_start"), cur_start, "cur_start");
-    } else {
+    } else if (env) {
       ResetEnvs(Rng::Derive(cfg.seed, static_cast<std::uint64_t>(updates))());
     }
   }
@@ -668,7 +982,7 @@ struct Trainer::Impl {
   }
 
   TrainConfig cfg;
-  VecEnv& env;
+  VecEnv* env = nullptr;  // null: fed by UpdateFromSequences only
   EnvSpec spec;
   torch::Device device{torch::kCPU};
   int N = 0, B = 0, O = 0, S = 0, T = 0, L = 0, H = 0;
@@ -691,9 +1005,16 @@ struct Trainer::Impl {
 };
 
 Trainer::Trainer(const TrainConfig& config, VecEnv& env)
-    : impl_(std::make_unique<Impl>(config, env)) {}
+    : impl_(std::make_unique<Impl>(config, &env, env.Spec())) {}
+Trainer::Trainer(const TrainConfig& config, const EnvSpec& spec)
+    : impl_(std::make_unique<Impl>(config, nullptr, spec)) {}
 Trainer::~Trainer() = default;
 UpdateStats Trainer::RunUpdate() { return impl_->RunUpdate(); }
+UpdateStats Trainer::UpdateFromSequences(const std::vector<AgentSequence>& sequences,
+                                         std::vector<SequenceTargets>* targets) {
+  return impl_->UpdateFromSequences(sequences, targets);
+}
+void Trainer::LoadActor(const agents::PolicyFile& file) { impl_->LoadActorFile(file); }
 std::int64_t Trainer::global_step() const { return impl_->global_step; }
 std::int64_t Trainer::num_updates() const { return impl_->updates; }
 const TrainConfig& Trainer::config() const { return impl_->cfg; }
@@ -722,6 +1043,26 @@ std::vector<float> Trainer::CriticParameters() const {
 void Trainer::ActorForward(const float* obs, const float* hidden_in, int rows, float* mean,
                            float* hidden_out) const {
   impl_->Forward(obs, hidden_in, rows, mean, hidden_out);
+}
+
+TrainConfig ConfigForPolicy(TrainConfig c, const agents::PolicyFile& f) {
+  if (f.architecture != "gru" && f.architecture != "mlp")
+    throw std::runtime_error("policy file: architecture '" + f.architecture + "'");
+  if (f.encoder_layers < 1) throw std::runtime_error("policy file: no encoder layers");
+  c.architecture = f.architecture;
+  c.activation = f.activation;
+  const int width = static_cast<int>(f.Tensor("encoder.0.weight").shape.at(0));
+  if (f.architecture == "gru") {
+    c.encoder_layers = f.encoder_layers;
+    c.encoder_width = width;
+    c.gru_hidden = f.hidden_size;
+  } else {
+    c.mlp_layers = f.encoder_layers;
+    c.mlp_width = width;
+  }
+  c.normalize_observations = !f.obs_mean.empty();
+  if (c.normalize_observations) c.obs_clip = f.obs_clip > 0.0f ? f.obs_clip : 1e6;
+  return c;
 }
 
 SurrogateTerms ClippedSurrogate(const std::vector<float>& logp_new,

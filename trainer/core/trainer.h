@@ -22,6 +22,36 @@
 
 namespace datri::trainer {
 
+// One agent's consecutive transitions of one episode, collected outside the trainer (deployed
+// agents over DDS). T = obs.size() / obs_dim steps; step t holds o_t, a_t, log pi_old(a_t|o_t)
+// from the behaviour policy, r_{t+1} and the critic state s_t.
+struct AgentSequence {
+  std::vector<float> obs;           // [T*O] raw observations (the actor normalises inside)
+  std::vector<float> actions;       // [T*7] the actions as taken (the density is evaluated here)
+  std::vector<float> log_probs;     // [T]   behaviour log-density of each action [nats]
+  std::vector<float> rewards;       // [T]
+  std::vector<float> states;        // [T*S] raw critic states s_t
+  bool terminated = false;          // the last step reached a terminal state: no bootstrap
+  bool truncated = false;           // the episode was cut after the last step: bootstrap
+  // Raw critic state after the last step (s_T), used to bootstrap a truncation or a sequence
+  // that simply stops (neither flag); empty: V(s_{T-1}) of the last state is used instead.
+  std::vector<float> final_state;
+  // True when step 0 is the episode's first step: the actor's hidden state starts at zero
+  // there exactly as the deployed policy's did. False: the hidden state still starts at zero
+  // (an approximation) and the sequence is left out of the log-probability self-check.
+  bool starts_episode = true;
+};
+
+// Per-step quantities of an UpdateFromSequences batch before optimisation (for tests and
+// diagnostics), one entry per input sequence, in return units.
+struct SequenceTargets {
+  std::vector<float> values;      // [T] V(s_t)
+  std::vector<float> advantages;  // [T] GAE
+  std::vector<float> returns;     // [T] advantages + values
+  std::vector<float> log_probs;   // [T] log pi(a_t|o_t) of the trainer's actor before updating
+  float bootstrap_value = 0.0f;   // V(final state) used after the last step (0 if terminated)
+};
+
 struct UpdateStats {
   std::int64_t update = 0;        // updates done, including this one
   std::int64_t global_step = 0;   // env steps so far (vector steps x num_envs)
@@ -39,6 +69,10 @@ struct UpdateStats {
   // max |logp_train - logp_rollout| in the first minibatch, before any gradient step: 0 up to
   // rounding when the chunked BPTT (stored hidden states, resets) reproduces the rollout.
   double initial_max_abs_log_ratio = 0.0;
+  // UpdateFromSequences: max |logp_trainer - logp_behaviour| over every step of the sequences
+  // that start at their episode start, hidden states recomputed from zero (0 up to float
+  // rounding when the behaviour policy had the trainer's current weights).
+  double sequence_max_abs_log_ratio = 0.0;
   double fps = 0.0;               // env steps per second (rollout + optimisation)
   double seconds = 0.0;           // wall time of the update
   double rollout_seconds = 0.0;   // of which collecting the rollout (env + actor + critic)
@@ -49,12 +83,32 @@ class Trainer {
   // Validates the config (ConfigError naming the field); seeds everything from config.seed and
   // resets the envs with it. The env must outlive the trainer.
   Trainer(const TrainConfig& config, VecEnv& env);
+  // A trainer without an env, fed by UpdateFromSequences (online training over DDS); spec gives
+  // obs_dim, state_dim, num_agents (num_envs is only checked against checkpoints). RunUpdate
+  // throws std::logic_error on such a trainer.
+  Trainer(const TrainConfig& config, const EnvSpec& spec);
   ~Trainer();
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;
 
   // Collects rollout_length steps from every env, computes GAE and optimises.
   UpdateStats RunUpdate();
+
+  // One PPO update from externally collected sequences (every sequence non-empty, sizes as in
+  // AgentSequence, else std::invalid_argument). Hidden states are recomputed by running the
+  // actor over each sequence from zero; values from the critic; GAE per sequence (terminated:
+  // no bootstrap, truncated or open end: bootstrap from V(final_state)); then the same epochs,
+  // minibatches and chunked BPTT (sequence_length steps, padded chunks masked) as RunUpdate.
+  // Observation normalisation is frozen here (deployed agents keep the statistics of their
+  // policy file; PolicyWeights carries the weights only); critic states and returns update
+  // their running statistics. global_step grows by the steps / num_agents.
+  UpdateStats UpdateFromSequences(const std::vector<AgentSequence>& sequences,
+                                  std::vector<SequenceTargets>* targets = nullptr);
+
+  // Loads the actor (weights, log-std, observation normalisation) from a policy file whose
+  // shapes match this trainer's (std::runtime_error naming the mismatch); num_updates becomes
+  // the file's policy_version so versions keep counting. The critic is left as it is.
+  void LoadActor(const agents::PolicyFile& file);
 
   std::int64_t global_step() const;
   std::int64_t num_updates() const;
@@ -98,6 +152,11 @@ struct SurrogateTerms {
   double clip_fraction = 0.0;
   double approx_kl = 0.0;
 };
+// The config with its actor network fields (architecture, activation, widths, layers, GRU
+// units, obs_clip, normalize_observations) taken from a policy file, so that a Trainer built with
+// it can LoadActor the file. Throws std::runtime_error when the file is not a valid actor.
+TrainConfig ConfigForPolicy(TrainConfig config, const agents::PolicyFile& file);
+
 SurrogateTerms ClippedSurrogate(const std::vector<float>& logp_new,
                                 const std::vector<float>& logp_old,
                                 const std::vector<float>& advantages, double clip_ratio);

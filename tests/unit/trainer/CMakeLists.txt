@@ -45,3 +45,13 @@ if(DATRI_WITH_TORCH)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/datri_train_tool_test.sh $<TARGET_FILE:datri-train>)
   set_tests_properties(trainer_datri_train_tool PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+
+# Online training: PPO updates from externally collected sequences (datri-trainer's core).
+if(DATRI_WITH_TORCH)
+  add_executable(trainer_online_test online_update_test.cc)
+  datri_target_defaults(trainer_online_test)
+  target_link_libraries(trainer_online_test PRIVATE datri_trainer_core datri_agents_policy
+                        GTest::gtest_main)
+  gtest_discover_tests(trainer_online_test PROPERTIES LABELS unit ENVIRONMENT OPENBLAS_NUM_THREADS=1
+                       DISCOVERY_TIMEOUT 60)
+endif()
