@@ -56,20 +56,20 @@ MetricSummary ClippedSummary(std::vector<double> values, double lo_pct, double h
   std::sort(values.begin(), values.end());
   s.p_lo = Percentile(values, lo_pct);
   s.p_hi = Percentile(values, hi_pct);
+  // Winsorise: values outside [p_lo, p_hi] are clipped to the bound, so every episode counts and
+  // a handful of episodes never empties the summary.
   double sum = 0.0;
-  int n = 0;
-  for (double v : values)
-    if (v >= s.p_lo && v <= s.p_hi) {
-      sum += v;
-      ++n;
-    }
-  s.n_kept = n;
-  if (n == 0) return s;
-  s.mean = sum / n;
+  int inside = 0;
+  for (double& v : values) {
+    if (v >= s.p_lo && v <= s.p_hi) ++inside;
+    v = std::clamp(v, s.p_lo, s.p_hi);
+    sum += v;
+  }
+  s.n_kept = inside;
+  s.mean = sum / static_cast<double>(values.size());
   double ss = 0.0;
-  for (double v : values)
-    if (v >= s.p_lo && v <= s.p_hi) ss += (v - s.mean) * (v - s.mean);
-  s.std = std::sqrt(ss / n);
+  for (double v : values) ss += (v - s.mean) * (v - s.mean);
+  s.std = std::sqrt(ss / static_cast<double>(values.size()));
   return s;
 }
 

@@ -16,8 +16,10 @@
 //
 // Aggregation (per metric, independently): with p5 and p95 the 5th and 95th percentiles of the
 // episode values (linear interpolation between order statistics, as numpy's default), values
-// outside [p5, p95] are discarded and the rest summarised by mean and population standard
-// deviation (divisor n); n_total and n_kept are reported.
+// outside [p5, p95] are clipped to the nearer bound (winsorised: every episode still counts, and
+// a run of a few episodes never empties the summary), then summarised by mean and population
+// standard deviation (divisor n); n_total and n_kept (values that needed no clipping) are
+// reported.
 #pragma once
 
 #include <cstdint>
@@ -66,7 +68,7 @@ struct MetricSummary {
   double mean = 0.0;
   double std = 0.0;
   int n_total = 0;  // values given
-  int n_kept = 0;   // values inside [p5, p95]
+  int n_kept = 0;   // values already inside [p5, p95] (the others were clipped to the bounds)
   double p_lo = 0.0;
   double p_hi = 0.0;
 };

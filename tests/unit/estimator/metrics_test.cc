@@ -53,8 +53,9 @@ TEST(EstimatorMetricsTest, NeverValidEpisodeIsCensored) {
 
 TEST(EstimatorMetricsTest, PercentileClipping) {
   // 1 .. 19 and an outlier 100 (n = 20). numpy-style percentiles: p5 at position 0.95 ->
-  // 1.95, p95 at 18.05 -> 19 + 0.05 * 81 = 23.05. Kept: 2 .. 19 (18 values), mean 10.5,
-  // population std sqrt((18^2 - 1) / 12).
+  // 1.95, p95 at 18.05 -> 19 + 0.05 * 81 = 23.05. Winsorised: 1 -> 1.95 and 100 -> 23.05, the
+  // 18 values 2 .. 19 inside; mean (189 + 1.95 + 23.05) / 20 = 10.7, population std 5.976224
+  // (computed by hand from the 20 clipped values).
   std::vector<double> v;
   for (int i = 1; i <= 19; ++i) v.push_back(i);
   v.push_back(100);
@@ -70,8 +71,8 @@ TEST(EstimatorMetricsTest, PercentileClipping) {
   EXPECT_EQ(s.n_kept, 18);
   EXPECT_NEAR(s.p_lo, 1.95, 1e-12);
   EXPECT_NEAR(s.p_hi, 23.05, 1e-12);
-  EXPECT_NEAR(s.mean, 10.5, 1e-12);
-  EXPECT_NEAR(s.std, std::sqrt((18.0 * 18.0 - 1.0) / 12.0), 1e-12);
+  EXPECT_NEAR(s.mean, 10.7, 1e-12);
+  EXPECT_NEAR(s.std, 5.97622372405853, 1e-9);
   // Degenerate lists.
   EXPECT_EQ(ClippedSummary({}).n_kept, 0);
   const MetricSummary one = ClippedSummary({4.0});
@@ -95,8 +96,8 @@ TEST(EstimatorMetricsTest, AggregatorSkipsEpisodesWithoutRmse) {
   EXPECT_EQ(a.rmse_m.n_total, 1);
   EXPECT_DOUBLE_EQ(a.rmse_m.mean, std::sqrt(12.5));
   EXPECT_EQ(a.tri_valid_pct.n_total, 2);
-  // With two values, p5 and p95 lie strictly inside: both are clipped away unless equal;
-  // with [0, 100] percentiles everything is kept.
+  // With two values (0 and 100), p5 = 5 and p95 = 95 lie strictly inside: both are clipped to
+  // them (mean 50, std 45) and none counts as inside; with [0, 100] nothing is clipped.
   const AggregateMetrics all = agg.Summarize(0, 100);
   EXPECT_DOUBLE_EQ(all.tri_valid_pct.mean, 50.0);
   EXPECT_DOUBLE_EQ(all.tri_valid_pct.std, 50.0);
@@ -104,6 +105,8 @@ TEST(EstimatorMetricsTest, AggregatorSkipsEpisodesWithoutRmse) {
   EXPECT_DOUBLE_EQ(all.convergence_steps.mean, 1.0);
   EXPECT_DOUBLE_EQ(all.collisions_pct.mean, 25.0);
   EXPECT_EQ(a.tri_valid_pct.n_kept, 0);
+  EXPECT_DOUBLE_EQ(a.tri_valid_pct.mean, 50.0);
+  EXPECT_DOUBLE_EQ(a.tri_valid_pct.std, 45.0);
 }
 
 TEST(EstimatorMetricsTest, TimestepProfile) {
