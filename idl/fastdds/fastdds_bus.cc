@@ -22,6 +22,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <map>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -66,7 +67,17 @@ class Context {
       if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
         Fail("cannot load XML profiles file '" + options.profile_file + "'");
       }
-      factory->get_default_participant_qos(pqos);
+      // The factory keeps the QoS it had before the file was loaded until the default is reset:
+      // resetting reads the file's is_default_profile participant. DATRI_DDS_PROFILE_NAME picks a
+      // named participant profile instead.
+      if (const char* name = std::getenv("DATRI_DDS_PROFILE_NAME"); name && *name) {
+        if (factory->get_participant_qos_from_profile(name, pqos) != ReturnCode_t::RETCODE_OK)
+          Fail("no participant profile '" + std::string(name) + "' in '" +
+               options.profile_file + "'");
+      } else {
+        factory->set_default_participant_qos(dds::PARTICIPANT_QOS_DEFAULT);
+        factory->get_default_participant_qos(pqos);
+      }
     } else {
       pqos = dds::PARTICIPANT_QOS_DEFAULT;
       pqos.name("datri");
