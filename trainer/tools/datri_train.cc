@@ -138,7 +138,7 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
                venv.threads(), tf.trainer.num_threads, SummarizeEnvConfig(tf.env));
   spdlog::info("budget: {} global steps, {} s wall; output {}",
                tf.run.steps > 0 ? std::to_string(tf.run.steps) : std::string("unbounded"),
-               tf.run.wall_s > 0 ? std::to_string(tf.run.wall_s) : std::string("unbounded"),
+               tf.run.wall_s > 0 ? fmt::format("{:.0f}", tf.run.wall_s) : std::string("unbounded"),
                a.out);
   if (tf.run.steps <= 0 && tf.run.wall_s <= 0)
     spdlog::warn("no budget set (--steps / --wall): training runs until interrupted (Ctrl-C)");
