@@ -23,3 +23,25 @@ if(DATRI_WITH_FASTDDS AND DATRI_WITH_CYCLONEDDS)
   add_test(NAME integration_smoke_mixed COMMAND ${_sh} ${_launch} ${_sc}/smoke_mixed.yaml smoke 143)
   set_tests_properties(integration_smoke_mixed PROPERTIES LABELS integration TIMEOUT 90)
 endif()
+
+# C++ integration tests: the distributed run against the vectorized environment (estimator
+# metrics) and against an independent Monte Carlo of the channel (AoI, latency). Wall-clock
+# sensitive: run alone (RUN_SERIAL). DDS domains 146 and 147.
+if(DATRI_WITH_FASTDDS AND TARGET datri_env)
+  add_library(datri_integration_support STATIC launch_support.cc)
+  datri_target_defaults(datri_integration_support)
+  target_link_libraries(datri_integration_support PUBLIC nlohmann_json::nlohmann_json)
+  set(_default_scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/default.yaml)
+  foreach(_t consistency aoi)
+    add_executable(integration_${_t}_test ${_t}_test.cc)
+    datri_target_defaults(integration_${_t}_test)
+    target_link_libraries(integration_${_t}_test PRIVATE datri_integration_support datri_scenario
+                                                         datri_env datri_bus GTest::gtest_main)
+    target_compile_definitions(integration_${_t}_test PRIVATE
+                               DATRI_LAUNCH_EXE="${_launch}"
+                               DATRI_SCENARIO_FILE="${_default_scenario}")
+    add_dependencies(integration_${_t}_test ${_deps} datri-launch)
+    add_test(NAME integration_${_t} COMMAND integration_${_t}_test)
+    set_tests_properties(integration_${_t} PROPERTIES LABELS integration TIMEOUT 150 RUN_SERIAL TRUE)
+  endforeach()
+endif()
