@@ -238,7 +238,7 @@ for s in "${services[@]}"; do
   info "$s exit $code"
   [[ $code == "0 running=false" ]] || bad=1
 done
-grep -E 'estimator: episode|DDS ' "$work/compose.log" | sed 's/^/             /' | head -20
+grep -E 'estimator: episode|DDS |discovery:|ended after' "$work/compose.log" | sed 's/^/             /' | head -20
 (( bad == 0 )) || { tail -60 "$work/compose.log" >&2; fail "a service did not exit 0"; }
 
 # ---- 5. Check the report.
