@@ -98,13 +98,16 @@ TEST(IntegrationConsistency, DistributedMatchesVectorizedEnvironment) {
   ASSERT_EQ(static_cast<int>(vec.tri_valid.size()), kEpisodesVec);
 
   // Allowances (systematic differences the statistics do not cover):
-  //  - wall-clock scheduling: every delivered packet is late by the DDS hop and the emulator's
-  //    timer (measured: ~+15 ms of simulated latency at time_scale 4 on a loaded host), the
-  //    estimator scores a step a few ms after its grid time, and a step whose truth arrives late
-  //    may be scored on different held records;
+  //  - wall-clock scheduling: every delivered packet is late by the DDS hops and the emulator's
+  //    timer (measured on a loaded 2-core host at time_scale 4: delivered latency +16..22 ms of
+  //    simulated time over the configured channel), and the estimator scores a step when its
+  //    truth is in, a few ms after the grid time. Sensitivity of this environment to it,
+  //    measured with VectorEnv (600 episodes, common seeds) at +20 / +40 ms of mean latency:
+  //    tri valid and visibility -0.1 pp, RMSE +0.05 / +0.09 m;
   //  - noise drawn per process (agents, channel, estimator streams) instead of one world RNG:
   //    same distributions, different realisations (covered by the statistics).
-  const Metric metrics[] = {{"tri_valid_pct", 3.0}, {"visibility_pct", 3.0}, {"rmse_m", 0.3}};
+  // Allowances: that sensitivity at twice the measured excess, rounded up.
+  const Metric metrics[] = {{"tri_valid_pct", 1.0}, {"visibility_pct", 1.0}, {"rmse_m", 0.1}};
   const std::vector<double>* d[] = {&dds.tri_valid, &dds.visibility, &dds.rmse};
   const std::vector<double>* v[] = {&vec.tri_valid, &vec.visibility, &vec.rmse};
   for (int m = 0; m < 3; ++m) {
