@@ -20,8 +20,8 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  # scripts: the launcher and LAN tests use these
-  iproute2 iptables procps
+  # scripts: the LAN and e2e tests use these (namespaces, kernel loss, report formatting)
+  iproute2 iptables procps python3
 )
 
 missing=()
