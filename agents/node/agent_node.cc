@@ -13,6 +13,7 @@
 #include "agents/core/dynamics.h"
 #include "agents/core/reward.h"
 #include "agents/core/scripted_policy.h"
+#include "trainer/core/env/global_state.h"
 
 namespace datri::agents {
 
@@ -38,6 +39,11 @@ AgentNode::AgentNode(const deploy::Scenario& scenario, bus::Bus& bus, int id)
     clean_det_sub_.emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkCleanDetection));
   } else {
     raw_det_sub_.emplace(bus.Subscriber<bus::Detection>(bus::kTopicDetection));
+  }
+  if (sc_.system.online_training) {
+    if (!raw_det_sub_) critic_det_sub_.emplace(bus.Subscriber<bus::Detection>(bus::kTopicDetection));
+    gstate_.assign(static_cast<std::size_t>(trainer::GlobalStateDim(n_)), 0.0f);
+    prev_gstate_ = gstate_;
   }
   if (!sc_.Scripted()) {
     policy_file_ = ReadPolicyFile(sc_.PolicyPath());
@@ -160,6 +166,10 @@ void AgentNode::ReadTeammates() {
     Mate& mt = mates_[mate_index(s.agent_id)];
     mt.p_true = {s.p_W[0], s.p_W[1], s.p_W[2]};
     mt.has_truth = true;
+    if (s.step >= mt.truth_step) {
+      mt.truth = deploy::AgentStateFromMsg(s);
+      mt.truth_step = s.step;
+    }
     if (raw_det_sub_ && s.step > 0) pend_state_[0][{s.agent_id, s.step}] = s;
   }
   for (const auto& d : raw_det) {
@@ -169,7 +179,13 @@ void AgentNode::ReadTeammates() {
       continue;
     }
     pend_det_[0][{d.agent_id, d.step}] = d;
+    TakeTruthDetection(d);
   }
+  if (critic_det_sub_)
+    for (const auto& d : critic_det_sub_->Take())
+      if (d.agent_id != static_cast<std::uint32_t>(id_) && Valid(d.agent_id, d.episode_id) &&
+          deploy::Finite(d))
+        TakeTruthDetection(d);
   auto take_link = [&](auto& state_sub, auto& det_sub, int path) {
     for (const auto& l : state_sub->Take()) {
       if (l.dst_id != static_cast<std::uint32_t>(id_)) continue;
@@ -224,6 +240,34 @@ void AgentNode::ReadTeammates() {
     prune(pend_state_[path]);
     prune(pend_det_[path]);
   }
+}
+
+void AgentNode::TakeTruthDetection(const bus::Detection& d) {
+  Mate& mt = mates_[d.agent_id];
+  if (d.step < mt.det_step) return;
+  mt.det_step = d.step;
+  mt.det_truth = Detection{};
+  mt.det_truth.valid = d.valid;
+  mt.det_truth.u = d.u;
+  mt.det_truth.v = d.v;
+  mt.det_truth.w_px = d.w_px;
+  mt.det_truth.h_px = d.h_px;
+}
+
+void AgentNode::EncodeCriticState(const Detection& own_det, const bus::TargetState& ts,
+                                  const AgentView& view) {
+  std::array<AgentState, kMaxAgents> agents{};
+  std::array<Detection, kMaxAgents> dets{};
+  for (int j = 0; j < n_; ++j) {
+    agents[j] = j == id_ ? state_ : mates_[j].truth;
+    dets[j] = j == id_ ? own_det : mates_[j].det_truth;
+  }
+  target::TargetState truth;
+  truth.p_W = {ts.p_W[0], ts.p_W[1], ts.p_W[2]};
+  truth.v_W = {ts.v_W[0], ts.v_W[1], ts.v_W[2]};
+  const double elapsed = episode_.steps > 0 ? static_cast<double>(ts.step) / episode_.steps : 0.0;
+  trainer::EncodeGlobalState(sc_.env, id_, agents.data(), dets.data(), truth, view, elapsed,
+                             gstate_.data());
 }
 
 void AgentNode::StepTo(const bus::TargetState& ts) {
@@ -285,6 +329,7 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
   TriangulateView(v, c.agent.camera, c.estimator, c.estimator.covariance_model);
   const bool privileged = c.reward.path == RewardPath::kPrivileged;
   if (privileged) TriangulateView(cv, c.agent.camera, c.estimator, c.estimator.covariance_model);
+  if (!gstate_.empty()) EncodeCriticState(det, ts, v);  // s_k (critic only)
 
   if (k > 0) {
     // Reward of the action a_{k-1} (true positions for the safety terms, as VectorEnv).
@@ -318,6 +363,10 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
     tr.terminated = failed;
     tr.truncated = !failed && ts.step >= episode_.steps;
     tr.policy_version = policy_ ? static_cast<std::uint64_t>(policy_->policy_version()) : 0;
+    if (!gstate_.empty()) {
+      tr.global_state = prev_gstate_;
+      if (tr.truncated) tr.global_state.insert(tr.global_state.end(), gstate_.begin(), gstate_.end());
+    }
     transition_pub_.Publish(tr);
   }
 
@@ -327,6 +376,7 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
   else stack_->Push(frame_.data());
   stack_->Write(obs_.data());
   prev_obs_ = obs_;
+  prev_gstate_ = gstate_;
   prev_action_ = action_;
   if (!policy_) {
     action_ = ScriptedAction(v, c.agent, c.reward, ScriptedConfig{});
@@ -366,7 +416,8 @@ int AgentNode::Run() {
   {
     const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s);
     while (Clock::now() < deadline && !deploy::StopRequested() &&
-           (state_pub_.MatchedSubscribers() < want || det_pub_.MatchedSubscribers() < want_det))
+           (state_pub_.MatchedSubscribers() < want || det_pub_.MatchedSubscribers() < want_det ||
+            (sc_.system.online_training && transition_pub_.MatchedSubscribers() < 1)))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   spdlog::info("agent {}: {} readers of agent_state", id_, state_pub_.MatchedSubscribers());

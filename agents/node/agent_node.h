@@ -6,7 +6,9 @@
 //   reads   datri/agent_state             teammates' truth positions (collision/crash terms of
 //                                         the reward, as VectorEnv); network: direct also their
 //                                         shared state (noise added on receipt)
-//   reads   datri/detection               network: direct only, teammates' detections
+//   reads   datri/detection               network: direct, teammates' detections; with
+//                                         online_training also (any network) their true
+//                                         detections for the critic's global state
 //   reads   datri/link/agent_state,       network: emulated, dst_id == i: teammates' delayed
 //           datri/link/detection          noisy records (observation path)
 //   reads   datri/link_clean/agent_state, network: emulated, dst_id == i: the same packets on
@@ -15,13 +17,21 @@
 //   writes  datri/agent_state             raw true state, every step (and step 0 as readiness)
 //   writes  datri/detection               raw detection of the TRUE target with camera pose and
 //                                         intrinsics at capture, every step
-//   writes  datri/transition              (o_{k-1}, a_{k-1}, log_prob, r_k, done_k) at step k
+//   writes  datri/transition              (o_{k-1}, a_{k-1}, log_prob, r_k, done_k, s_{k-1}) at
+//                                         step k (online_training: waits for its reader, the
+//                                         trainer, before readiness)
 //
 // Step k is driven by TargetState k: dynamics with a_{k-1} (k > 0), detection, publication, ego
 // stream (channel/core, ego profile, simulated time k dt), teammates' held records with their
 // AoI = (wall now - gen_time_ns) x time_scale, AgentView as VectorEnv::Perceive, reward on the
-// configured path, observation (EncodeFrame + FrameStack) and the next action. Transition
-// global_state is left empty (the trainer reconstructs the critic input from the truth topics).
+// configured path, observation (EncodeFrame + FrameStack) and the next action.
+//
+// Transition.global_state (online_training only, else empty): the critic input s_{k-1}
+// (trainer::EncodeGlobalState, as VectorEnv) of the step the action was taken in. The truncated
+// transition carries s_{k-1} followed by s_k (2 x GlobalStateDim values): the trainer
+// bootstraps the cut episode from V(s_k). Own entries are exact; teammates' true state and
+// detection are the latest raw AgentState / Detection held at step k (usually step k or k-1:
+// agents step in parallel). These truth inputs feed only global_state, never the observation.
 #pragma once
 
 #include <array>
@@ -32,6 +42,7 @@
 #include <vector>
 
 #include "agents/core/base/rng.h"
+#include "agents/core/detection.h"
 #include "agents/core/observation.h"
 #include "agents/core/policy.h"
 #include "agents/core/policy_file.h"
@@ -55,6 +66,10 @@ class AgentNode {
     std::int64_t gen_noisy = 0, gen_clean = 0;
     Eigen::Vector3d p_true = Eigen::Vector3d::Zero();
     bool has_truth = false;
+    // Critic only (global state): latest raw true state and detection.
+    AgentState truth{};
+    Detection det_truth{};
+    std::uint32_t truth_step = 0, det_step = 0;
   };
   using RecordPair = channel::CleanNoisy<AgentRecord>;
   using EgoStream = channel::DelayStream<RecordPair, 16>;
@@ -62,6 +77,9 @@ class AgentNode {
   void StartEpisode(const bus::Episode& ep);
   void StepTo(const bus::TargetState& ts);
   void ReadTeammates();
+  void TakeTruthDetection(const bus::Detection& d);
+  void EncodeCriticState(const Detection& own_det, const bus::TargetState& ts,
+                         const AgentView& view);
   void ApplyWeights();
   bool Valid(std::uint32_t agent, std::uint32_t episode) const;
 
@@ -72,6 +90,7 @@ class AgentNode {
   bus::TopicSubscriber<bus::TargetState> target_sub_;
   bus::TopicSubscriber<bus::AgentState> raw_state_sub_;
   std::optional<bus::TopicSubscriber<bus::Detection>> raw_det_sub_;
+  std::optional<bus::TopicSubscriber<bus::Detection>> critic_det_sub_;  // emulated + online
   std::optional<bus::TopicSubscriber<bus::LinkAgentState>> link_state_sub_, clean_state_sub_;
   std::optional<bus::TopicSubscriber<bus::LinkDetection>> link_det_sub_, clean_det_sub_;
   std::optional<bus::TopicSubscriber<bus::PolicyWeights>> weights_sub_;
@@ -105,6 +124,7 @@ class AgentNode {
   float log_prob_ = 0.0f;
   std::unique_ptr<FrameStack> stack_;
   std::vector<float> frame_, obs_, prev_obs_;
+  std::vector<float> gstate_, prev_gstate_;  // critic input s_k, s_{k-1} (online training)
   std::uint64_t state_seq_ = 0, det_seq_ = 0, tr_seq_ = 0;
   std::uint64_t rejected_ = 0;
   int episodes_done_ = 0;

@@ -82,6 +82,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
     children.push_back(std::move(c));
   };
   add("estimator", "datri-estimator", {});
+  if (sc.system.online_training) add("trainer", "datri-trainer", {});  // before the agents
   if (sc.system.network == Network::kEmulated) add("channel", "datri-channel", {});
   for (int i = 0; i < sc.env.num_agents; ++i)
     add("agent_" + std::to_string(i), "datri-agent", {"--id", std::to_string(i)});

@@ -45,3 +45,21 @@ if(DATRI_WITH_FASTDDS AND TARGET datri_env)
     set_tests_properties(integration_${_t} PROPERTIES LABELS integration TIMEOUT 150 RUN_SERIAL TRUE)
   endforeach()
 endif()
+
+# Online training: datri-trainer pushes PolicyWeights, the agents' later transitions carry the
+# new version. DDS domains 148 (Fast DDS) and 149 (Cyclone DDS).
+if(TARGET datri-trainer)
+  set(_ot ${CMAKE_CURRENT_SOURCE_DIR}/online_training_test.sh)
+  if(DATRI_WITH_FASTDDS)
+    add_test(NAME integration_online_training COMMAND ${_ot} ${_launch} $<TARGET_FILE:datri-trainer>
+             ${_sc}/smoke.yaml 148)
+    set_tests_properties(integration_online_training PROPERTIES LABELS integration TIMEOUT 120
+                         ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
+  if(DATRI_WITH_CYCLONEDDS)
+    add_test(NAME integration_online_training_cyclonedds COMMAND ${_ot} ${_launch}
+             $<TARGET_FILE:datri-trainer> ${_sc}/smoke_cyclonedds.yaml 149)
+    set_tests_properties(integration_online_training_cyclonedds PROPERTIES LABELS integration
+                         TIMEOUT 120 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
+endif()

@@ -1,0 +1,42 @@
+// datri-trainer: online MAPPO over DDS (see trainer_node.h).
+#include "trainer/node/trainer_node.h"
+
+#include <cstdlib>
+
+#include <spdlog/spdlog.h>
+
+int main(int argc, char** argv) {
+  CLI::App app("datri-trainer: online MAPPO from the agents' transitions; publishes PolicyWeights",
+               "datri-trainer");
+  datri::deploy::NodeArgs args;
+  datri::trainer::TrainerNodeOptions o;
+  std::string export_init;
+  datri::deploy::AddNodeOptions(app, args);
+  app.add_option("--init", o.init, "policy file to start from (default: the scenario's system.policy)");
+  app.add_flag("--from-scratch", o.from_scratch,
+               "fresh actor weights (shapes and observation statistics of the init file, if any)");
+  app.add_option("--config", o.config, "TrainConfig YAML (root mapping or its 'trainer' key)");
+  app.add_option("--output", o.output, "folder for checkpoint.pt, policy.dpol, progress.jsonl "
+                                       "(default: <system.output>/trainer)");
+  app.add_option("--batch-episodes", o.batch_episodes, "episodes of sequences per update")
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--max-lag", o.max_lag, "accepted behaviour-policy lag, versions")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--grace", o.grace_s, "wall seconds to wait for late transitions after an "
+                                       "episode end")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--export-init", export_init,
+                 "write the initial policy file (for system.policy) and exit");
+  return datri::deploy::RunNode(argc, argv, app, args, [&] {
+    setenv("OPENBLAS_NUM_THREADS", "1", 0);
+    const auto scenario = datri::deploy::LoadScenario(args.scenario, args.overrides);
+    datri::trainer::TrainerNode node(scenario, o);
+    if (!export_init.empty()) {
+      node.ExportInitial(export_init);
+      spdlog::info("wrote {}", export_init);
+      return 0;
+    }
+    auto bus = datri::deploy::MakeNodeBus(scenario, "trainer");
+    return node.Run(*bus);
+  });
+}

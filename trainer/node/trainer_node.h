@@ -1,0 +1,73 @@
+// datri-trainer: online MAPPO from the deployed agents' transitions.
+//
+// Topics
+//   reads   datri/episode          Episode start / end (when to flush sequences and stop)
+//   reads   datri/transition       (o_k, a_k, log_prob, r_{k+1}, done, policy_version, s_k)
+//                                  from every agent; global_state is the critic input s_k
+//                                  (2 x state_dim on a truncated transition: s_k, s_{k+1})
+//   writes  datri/policy_weights   the actor's tensors by name (reliable, transient-local:
+//                                  late joiners get the latest), version = update count
+//
+// Transitions are grouped by (agent, episode) into sequences. A sequence is complete at its
+// terminated / truncated transition, or (open end) when the episode's end was announced and a
+// grace period passed. Malformed transitions (unknown agent, wrong obs / global_state size,
+// non-finite values, action outside [-1, 1]) are rejected and counted; sequences with a step gap
+// keep their gap-free prefix; sequences whose behaviour policy is more than max_lag versions
+// behind are dropped and counted. Every `batch_episodes` episodes' worth of complete sequences
+// (batch_episodes x num_agents) runs Trainer::UpdateFromSequences, then publishes the weights,
+// writes <output>/checkpoint.pt and <output>/policy.dpol atomically and appends a line to
+// <output>/progress.jsonl. It exits 0 after the scenario's last episode (a final update with
+// whatever is complete).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "deploy/launcher/node_support.h"
+#include "trainer/core/trainer.h"
+
+namespace datri::trainer {
+
+struct TrainerNodeOptions {
+  std::string init;            // policy file to start from ("" = the scenario's policy, if any)
+  bool from_scratch = false;   // fresh weights (shapes and obs statistics of the init file)
+  std::string config;          // TrainConfig YAML ("" = defaults); root or its `trainer:` key
+  std::string output;          // "" = <system.output>/trainer
+  int batch_episodes = 1;      // episodes per update [1, 10000]
+  int max_lag = 1;             // accepted behaviour-policy lag in versions [0, 1e9]
+  double grace_s = 1.0;        // wall seconds to wait for late transitions after an episode end
+};
+
+class TrainerNode {
+ public:
+  TrainerNode(const deploy::Scenario& scenario, const TrainerNodeOptions& options);
+  // Writes the initial policy file (what the agents must load) and returns.
+  void ExportInitial(const std::string& path) const;
+  int Run(bus::Bus& bus);
+
+ private:
+  struct Open {
+    std::vector<bus::Transition> steps;
+    bool complete = false;
+  };
+  bool Check(const bus::Transition& t);
+  void Update(bus::TopicPublisher<bus::PolicyWeights>& pub);
+  void Publish(bus::TopicPublisher<bus::PolicyWeights>& pub);
+  bool ToSequence(std::vector<bus::Transition>& steps, AgentSequence* out);
+
+  const deploy::Scenario& sc_;
+  TrainerNodeOptions opt_;
+  int n_ = 0, obs_dim_ = 0, state_dim_ = 0;
+  std::unique_ptr<Trainer> trainer_;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, Open> open_;  // (episode, agent)
+  std::vector<AgentSequence> ready_;
+  std::vector<std::uint64_t> ready_versions_;
+  std::uint64_t rejected_ = 0, dropped_stale_ = 0, dropped_gap_ = 0, after_end_ = 0;
+  std::uint64_t weights_seq_ = 0;
+};
+
+}  // namespace datri::trainer
