@@ -1,5 +1,5 @@
 # The distributed system in containers: one service per process, one bridge network, DDS over
-# UDP with multicast discovery (each container uses its own interface: DATRI_DDS_INTERFACE="").
+# UDP with multicast discovery (each container binds DDS to its own bridge address).
 #
 #   cd deploy/docker && docker compose up --build          (or docker-compose up --build)
 #   DATRI_SCENARIO=smoke docker compose up --build --abort-on-container-exit
@@ -18,6 +18,8 @@
 #                       unset: the scenario's system.dds / system.dds_override decide
 #   DATRI_UID, DATRI_GID  user the processes run as (default 0:0), so reports can be yours
 #   DATRI_LOG_LEVEL     trace|debug|info|warn|error (default info)
+#   DATRI_DDS_INTERFACE auto (default: the container's own address, multicast discovery on it),
+#                       "" (vendor default interfaces; single-vendor scenarios only), or an address
 version: "3.8"
 
 # Every service names the same image and the same build (so `up --build` works with compose v1
@@ -37,6 +39,10 @@ x-datri: &datri
     - ${DATRI_SCENARIO_DIR:-../scenarios}:/opt/datri/share/deploy/scenarios:ro
     - ${DATRI_POLICY_DIR:-../../trainer/policies}:/opt/datri/share/trainer/policies:ro
     - ${DATRI_REPORTS:-./reports}:/reports
+  # DATRI_DDS_INTERFACE=auto: the container's own address (multicast discovery on it); "" lets
+  # each vendor pick interfaces itself, which crashes Fast DDS 2.9 (statistics assertion in
+  # OutputTrafficManager) as soon as a Cyclone DDS participant is on the network.
+  entrypoint: [sh, -c, 'if [ "$${DATRI_DDS_INTERFACE-}" = auto ]; then DATRI_DDS_INTERFACE=$$(hostname -i | cut -d" " -f1); fi; export DATRI_DDS_INTERFACE; exec "$$@"', --]
   restart: "no"
   stop_grace_period: 10s
 
@@ -46,7 +52,7 @@ services:
     hostname: target
     environment:
       DATRI_DDS: ${DATRI_DDS_TARGET:-}
-      DATRI_DDS_INTERFACE: ""
+      DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
     command: [datri-target, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -55,7 +61,7 @@ services:
     hostname: channel
     environment:
       DATRI_DDS: ${DATRI_DDS_CHANNEL:-}
-      DATRI_DDS_INTERFACE: ""
+      DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
     command: [datri-channel, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -64,7 +70,7 @@ services:
     hostname: agent-0
     environment:
       DATRI_DDS: ${DATRI_DDS_AGENT_0:-}
-      DATRI_DDS_INTERFACE: ""
+      DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
     command: [datri-agent, --id, "0", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -73,7 +79,7 @@ services:
     hostname: agent-1
     environment:
       DATRI_DDS: ${DATRI_DDS_AGENT_1:-}
-      DATRI_DDS_INTERFACE: ""
+      DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
     command: [datri-agent, --id, "1", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -82,7 +88,7 @@ services:
     hostname: estimator
     environment:
       DATRI_DDS: ${DATRI_DDS_ESTIMATOR:-}
-      DATRI_DDS_INTERFACE: ""
+      DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
     command: [datri-estimator, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -93,7 +99,7 @@ services:
     hostname: trainer
     environment:
       DATRI_DDS: ${DATRI_DDS_TRAINER:-}
-      DATRI_DDS_INTERFACE: ""
+      DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
       OPENBLAS_NUM_THREADS: "1"
     command: [datri-trainer, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]

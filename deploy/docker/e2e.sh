@@ -3,6 +3,7 @@
 # private Docker daemon, then checks the estimator's metrics report.
 #
 #   deploy/docker/e2e.sh [--scenario NAME] [--direct] [--torch] [--keep] [--cache-layers]
+#                        [--reuse-image]
 #
 #   --scenario NAME  scenario in deploy/scenarios (default: smoke; needs env.num_agents: 2)
 #   --direct         network: direct (docker-compose.direct.yml: no channel service)
@@ -10,6 +11,8 @@
 #   --keep           keep the temporary folder (daemon log, container logs, reports)
 #   --cache-layers   keep the daemon's data root (image layers) in the cache folder between runs
 #                    so a rerun only rebuilds what changed (default: everything is removed)
+#   --reuse-image    with --cache-layers: run the image a previous run left, without building
+#   --compose-file F another compose override file on top (repeatable)
 #
 # Exit status: 0 pass, 1 failure, 77 skipped (not root, or a tool is missing).
 # Needs root, dockerd, docker, docker compose (v2 plugin) or docker-compose, and, the first time,
@@ -25,7 +28,7 @@ main() {
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 here=$root/deploy/docker
-scenario=smoke direct=0 torch=OFF keep=0 cache_layers=0
+scenario=smoke direct=0 torch=OFF keep=0 cache_layers=0 reuse=0 extra_compose=()
 while (( $# )); do
   case $1 in
     --scenario) scenario=${2:?--scenario needs a name}; shift ;;
@@ -33,6 +36,8 @@ while (( $# )); do
     --torch) torch=ON ;;
     --keep) keep=1 ;;
     --cache-layers) cache_layers=1 ;;
+    --reuse-image) reuse=1 ;;
+    --compose-file) extra_compose+=("${2:?--compose-file needs a file}"); shift ;;
     -h|--help) sed -n "2,/^set -euo/p" "$0" | sed "$ d"; exit 0 ;;
     *) echo "e2e.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
@@ -82,6 +87,7 @@ compose_up=0
 
 compose_files=(-f "$here/docker-compose.yml")
 (( direct )) && compose_files+=(-f "$here/docker-compose.direct.yml")
+for f in "${extra_compose[@]}"; do compose_files+=(-f "$(realpath "$f")"); done
 compose() {
   DATRI_IMAGE=$image DATRI_SCENARIO=$scenario DATRI_REPORTS=$work/reports \
     COMPOSE_PROJECT_NAME=$project "${compose_cmd[@]}" "${compose_files[@]}" "$@"
@@ -174,6 +180,9 @@ else
 fi
 
 # ---- 3. Image build (context: the repository's files that git does not ignore).
+if (( reuse )) && (( cache_layers )) && docker image inspect "$image" >/dev/null 2>&1; then
+  step "reusing $image from the kept data root (no build)"
+else
 step "building $image (torch $torch; log $work/build.log)"
 tb=$SECONDS
 (cd "$root" && git ls-files -z --cached --others --exclude-standard |
@@ -190,6 +199,7 @@ done
 wait $build_pid || { tail -40 "$work/build.log" >&2; fail "image build failed"; }
 grep '^collect:' "$work/build.log" | while read -r l; do info "$l"; done
 info "built in $((SECONDS - tb)) s: $(docker image ls "$image" --format '{{.Size}}')"
+fi
 
 # ---- 4. Run the scenario.
 step "running scenario '$scenario' ($((direct)) = direct network; $episodes episodes)"
