@@ -18,6 +18,8 @@
 #                       unset: the scenario's system.dds / system.dds_override decide
 #   DATRI_UID, DATRI_GID  user the processes run as (default 0:0), so reports can be yours
 #   DATRI_LOG_LEVEL     trace|debug|info|warn|error (default info)
+#   CYCLONEDDS_URI      Cyclone DDS configuration (default: multicast for discovery only, data by
+#                       unicast; Fast DDS 2.9 asserts when sent Cyclone's multicast data locators)
 #   DATRI_DDS_INTERFACE auto (default: the container's own address, multicast discovery on it),
 #                       "" (vendor default interfaces; single-vendor scenarios only), or an address
 version: "3.8"
@@ -53,6 +55,7 @@ services:
     environment:
       DATRI_DDS: ${DATRI_DDS_TARGET:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
+      CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
     command: [datri-target, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -62,6 +65,7 @@ services:
     environment:
       DATRI_DDS: ${DATRI_DDS_CHANNEL:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
+      CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
     command: [datri-channel, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -71,6 +75,7 @@ services:
     environment:
       DATRI_DDS: ${DATRI_DDS_AGENT_0:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
+      CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
     command: [datri-agent, --id, "0", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -80,6 +85,7 @@ services:
     environment:
       DATRI_DDS: ${DATRI_DDS_AGENT_1:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
+      CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
     command: [datri-agent, --id, "1", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -89,6 +95,7 @@ services:
     environment:
       DATRI_DDS: ${DATRI_DDS_ESTIMATOR:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
+      CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
     command: [datri-estimator, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
@@ -100,6 +107,7 @@ services:
     environment:
       DATRI_DDS: ${DATRI_DDS_TRAINER:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
+      CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
       OPENBLAS_NUM_THREADS: "1"
     command: [datri-trainer, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
