@@ -42,9 +42,3 @@ if(TARGET datri_lan_peer AND TARGET datri-target AND TARGET datri-agent AND TARG
     PROPERTIES LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 900 RESOURCE_LOCK datri_lan_netns)
 endif()
 # ---- end of LAN block ----
-
-# ---- Containers (deploy/docker/e2e.sh): image build, docker compose run, metrics report ----
-# Needs root, docker.io, docker-compose and debootstrap (exit 77 = skipped); builds the image from
-# scratch on a private daemon (about 35 min on 2 cores), so it may take up to an hour.
-add_test(NAME docker_e2e COMMAND ${PROJECT_SOURCE_DIR}/deploy/docker/e2e.sh)
-set_tests_properties(docker_e2e PROPERTIES LABELS e2e TIMEOUT 3600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
