@@ -45,7 +45,11 @@ std::string BuiltinConfig(const BusOptions& options) {
            "\"/></Interfaces>";
   }
   // Loopback has no multicast on Linux: say so instead of letting Cyclone discover it.
+  // Elsewhere multicast serves discovery only and data goes unicast: Fast DDS 2.9 aborts
+  // (OutputTrafficManager assertion) when it sends to Cyclone's multicast data locators, which
+  // mixed-vendor LANs and containers hit.
   if (IsLoopbackAddress(options.interface)) xml += "<AllowMulticast>false</AllowMulticast>";
+  else xml += "<AllowMulticast>spdp</AllowMulticast>";
   xml += "</General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
          "<MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>";
   const std::vector<std::string> peers = EffectivePeers(options);
