@@ -30,6 +30,9 @@ AgentNode::AgentNode(const deploy::Scenario& scenario, bus::Bus& bus, int id)
       state_pub_(bus.Publisher<bus::AgentState>(bus::kTopicAgentState)),
       det_pub_(bus.Publisher<bus::Detection>(bus::kTopicDetection)),
       transition_pub_(bus.Publisher<bus::Transition>(bus::kTopicTransition)) {
+  if (n_ > kMaxAgents)
+    throw datri::ConfigError("env.num_agents", "datri-agent supports at most " +
+                                                   std::to_string(kMaxAgents) + " agents");
   if (id < 0 || id >= n_)
     throw datri::ConfigError("--id", "must be in [0, env.num_agents - 1 = " + std::to_string(n_ - 1) + "]");
   if (sc_.system.network == deploy::Network::kEmulated) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agents/core/base/config_error.h"
 #include "agents/core/observation.h"
 #include "estimator/core/triangulation.h"
 
@@ -22,6 +23,9 @@ EstimatorNode::EstimatorNode(const deploy::Scenario& scenario, bus::Bus& bus)
       target_sub_(bus.Subscriber<bus::TargetState>(bus::kTopicTargetState)),
       state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
       estimate_pub_(bus.Publisher<bus::TargetEstimate>(bus::kTopicTargetEstimate)) {
+  if (n_ > agents::kMaxAgents)
+    throw ConfigError("env.num_agents", "datri-estimator supports at most " +
+                                            std::to_string(agents::kMaxAgents) + " agents");
   if (sc_.system.network == deploy::Network::kEmulated) {
     link_state_sub_.emplace(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState));
     link_det_sub_.emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkDetection));

@@ -107,8 +107,8 @@ int TargetNode::Run() {
   const double dt = sc_.env.dt_s;
   const auto steps = static_cast<std::uint32_t>(sc_.env.EpisodeSteps());
   const auto step_wall = std::chrono::duration<double>(dt / sc_.system.time_scale);
-  std::array<agents::AgentState, agents::kMaxAgents> spawn{};
-  std::array<agents::DynamicsParams, agents::kMaxAgents> dyn{};
+  std::vector<agents::AgentState> spawn(static_cast<std::size_t>(n));
+  std::vector<agents::DynamicsParams> dyn(static_cast<std::size_t>(n));
   for (int e = 0; e < sc_.system.episodes; ++e) {
     const auto id = static_cast<std::uint32_t>(e);
     TargetMotion motion(sc_.env.target);

@@ -4,6 +4,7 @@
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_util.h"
+#include "agents/core/observation.h"
 
 namespace datri::trainer {
 
@@ -52,6 +53,9 @@ TrainFile LoadTrainFile(const YAML::Node& root) {
       t.env = LoadEnvConfig(root["env"], "env");
     }
     Validate(t.env);
+    if (t.env.num_agents > agents::kMaxAgents)
+      throw ConfigError("num_agents", "must be <= " + std::to_string(agents::kMaxAgents) +
+                                          " for training (vectorized environment)");
   } catch (const ConfigError& e) {
     RethrowUnder(e, "env");
   }

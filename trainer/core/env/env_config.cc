@@ -14,7 +14,7 @@ int EnvConfig::EpisodeSteps() const {
 }
 
 void Validate(const EnvConfig& c) {
-  CheckRange("num_agents", c.num_agents, 2, agents::kMaxAgents);
+  CheckRange("num_agents", c.num_agents, 2, kMaxScenarioAgents);
   CheckRange("dt_s", c.dt_s, 1e-4, 1.0);
   CheckRange("episode_s", c.episode_s, c.dt_s, 3600.0);
   CheckRange("velocity_noise_mps", c.velocity_noise_mps, 0.0, 10.0);

@@ -18,8 +18,12 @@
 
 namespace datri::trainer {
 
+// Most agents a scenario may name (the channel emulator and the target scale with it).
+inline constexpr int kMaxScenarioAgents = 16;
+
 struct EnvConfig {
-  int num_agents = 2;           // C, [2, 4]
+  int num_agents = 2;           // C, [2, kMaxScenarioAgents]; VectorEnv and the agent/estimator
+                                // nodes take at most agents::kMaxAgents
   double dt_s = 1.0 / 30.0;     // step duration [s], (0, 1]
   double episode_s = 20.0;      // episode length before truncation [s], (0, 3600]
   double velocity_noise_mps = 0.2;  // 1 sigma velocity noise of the noisy path [m/s], [0, 10]
