@@ -5,7 +5,7 @@
   Use:  deploy/dds/render.sh deploy/dds/cyclonedds_multicast.xml -a <this host> -o x.xml
         DATRI_DDS=cyclonedds DATRI_DDS_PROFILE=$PWD/x.xml datri-agent ...
   (equivalently CYCLONEDDS_URI=file://$PWD/x.xml without DATRI_DDS_PROFILE).
-  Placeholder: <ADDRESS> = the IPv4 address of this host's LAN interface.
+  Template variable: <ADDRESS> = the IPv4 address of this host's LAN interface.
 
   - One interface: Cyclone otherwise picks the first multicast-capable one, which on a host with
     several NICs (docker bridges, VPNs) may be the wrong one.

@@ -4,7 +4,7 @@
   fixed list of hosts.
 
   Use:  deploy/dds/render.sh deploy/dds/cyclonedds_unicast.xml -a <this host> -p <h1,h2,...> -o x.xml
-  Placeholders: <ADDRESS> = this host's address; a line holding <PEER> is repeated per peer
+  Template variables: <ADDRESS> = this host's address; a line holding <PEER> is repeated per peer
   (every datri host, this one included).
 
   - AllowMulticast false: no multicast socket, SPDP goes to the peers' well-known unicast

@@ -4,7 +4,7 @@
   process except the server uses it, including other processes on the server's host.
 
   Use:  deploy/dds/render.sh deploy/dds/fastdds_ds_client.xml -a <this host> -s <server> -o c.xml
-  Placeholders: <ADDRESS> = this host's address; <SERVER> = the discovery server's address.
+  Template variables: <ADDRESS> = this host's address; <SERVER> = the discovery server's address.
 
   - Discovery only with the server (UDP 11811 on <SERVER>); no multicast at all.
   - clientAnnouncementPeriod: how often the client retries the server until it answers (a

@@ -13,7 +13,7 @@
     fastdds discovery -i 0 -l <SERVER> -p 11811
 
   Use:  deploy/dds/render.sh deploy/dds/fastdds_ds_server.xml -a <this host> -s <this host> -o s.xml
-  Placeholders: <ADDRESS> = this host's address; <SERVER> = the server's listening address (this
+  Template variables: <ADDRESS> = this host's address; <SERVER> = the server's listening address (this
   host). The GUID prefix identifies the server; clients name the same prefix. Port 11811 (UDP)
   is the Fast DDS convention; open it in the firewall of the server host.
   Only ONE process per host can hold the server port.

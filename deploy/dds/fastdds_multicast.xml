@@ -4,7 +4,7 @@
 
   Use:  deploy/dds/render.sh deploy/dds/fastdds_multicast.xml -a <this host's LAN address> -o x.xml
         DATRI_DDS=fastdds DATRI_DDS_PROFILE=$PWD/x.xml datri-agent ...
-  Placeholders (filled by render.sh): <ADDRESS> = the IPv4 address of this host on the LAN.
+  Template variables (filled by render.sh): <ADDRESS> = the IPv4 address of this host on the LAN.
 
   - One UDPv4 transport bound to the LAN interface only (no shared memory, no other NICs): the
     same path whether the peer is on this host or another, and nothing leaks onto other networks.

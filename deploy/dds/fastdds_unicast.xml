@@ -5,7 +5,7 @@
 
   Use:  deploy/dds/render.sh deploy/dds/fastdds_unicast.xml -a <this host> -p <host1,host2,...> -o x.xml
         DATRI_DDS=fastdds DATRI_DDS_PROFILE=$PWD/x.xml datri-agent ...
-  Placeholders: <ADDRESS> = this host's LAN address; a line holding <PEER> is repeated once per
+  Template variables: <ADDRESS> = this host's LAN address; a line holding <PEER> is repeated once per
   peer address (list every host that runs a datri process, this one included: processes on the
   same host find each other through it too).
 
