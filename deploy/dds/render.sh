@@ -2,7 +2,7 @@
 # Fills a datri DDS profile template (deploy/dds/*.xml) for one host.
 #   render.sh TEMPLATE -a ADDRESS [-p PEER1,PEER2,...] [-s SERVER] [-o OUT]
 #   @ADDRESS@ <- ADDRESS, @SERVER@ <- SERVER, and every line holding @PEER@ is emitted once per
-#   peer (with @PEER@ replaced). Without -o the result goes to stdout. Fails if a placeholder
+#   peer (with @PEER@ replaced). Without -o the result goes to stdout. Fails if a template variable
 #   the template uses was not given.
 set -euo pipefail
 usage() { sed -n '2,6p' "$0" >&2; exit 2; }

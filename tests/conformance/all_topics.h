@@ -2,6 +2,9 @@
 // the cross-vendor and cross-process tests.
 #pragma once
 
+#include <chrono>
+#include <cstdio>
+#include <thread>
 #include <memory>
 #include <string>
 #include <vector>
@@ -111,5 +114,36 @@ class AllTopicsSubscriber {
   };
   std::vector<std::unique_ptr<Base>> topics_;
 };
+
+// The peer process of the cross-process tests: "pub" publishes every topic's sample until the
+// timeout; "sub" returns 0 once every sample arrived intact, 1 on timeout (naming what is
+// missing), 2 for an unknown role. `label` prefixes the messages.
+inline int RunAllTopicsPeer(Bus& bus, const std::string& role, long timeout_ms,
+                            const std::string& label) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  if (role == "pub") {
+    AllTopicsPublisher pub(bus);
+    while (std::chrono::steady_clock::now() < deadline) {
+      pub.PublishAll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return 0;
+  }
+  if (role == "sub") {
+    AllTopicsSubscriber sub(bus);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (sub.Poll()) {
+        std::printf("%s: all topics received\n", label.c_str());
+        return 0;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    std::fprintf(stderr, "%s: missing:%s\n", label.c_str(), sub.Missing().c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "unknown role '%s'\n", role.c_str());
+  return 2;
+}
 
 }  // namespace datri::bus::testing

@@ -20,32 +20,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const std::string role = argv[1];
     BusOptions options;
     options.backend = ParseBackend(argv[2]);
     options.domain_id = static_cast<uint32_t>(std::stoul(argv[3]));
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::milliseconds(std::stol(argv[4]));
     auto bus = MakeBus(options);
-    if (role == "pub") {
-      AllTopicsPublisher pub(*bus);
-      while (std::chrono::steady_clock::now() < deadline) {
-        pub.PublishAll();
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-      return 0;
-    }
-    if (role == "sub") {
-      AllTopicsSubscriber sub(*bus);
-      while (std::chrono::steady_clock::now() < deadline) {
-        if (sub.Poll()) return 0;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
-      std::fprintf(stderr, "peer (%s): missing:%s\n", argv[2], sub.Missing().c_str());
-      return 1;
-    }
-    std::fprintf(stderr, "unknown role '%s'\n", role.c_str());
-    return 2;
+    return RunAllTopicsPeer(*bus, argv[1], std::stol(argv[4]),
+                            "peer (" + std::string(argv[2]) + ")");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "peer: %s\n", e.what());
     return 3;

@@ -21,35 +21,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const std::string role = argv[1];
     const BusOptions options = BusOptionsFromEnv();
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::milliseconds(std::stol(argv[2]));
     auto bus = MakeBus(options);
-    if (role == "pub") {
-      AllTopicsPublisher pub(*bus);
-      while (std::chrono::steady_clock::now() < deadline) {
-        pub.PublishAll();
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-      return 0;
-    }
-    if (role == "sub") {
-      AllTopicsSubscriber sub(*bus);
-      while (std::chrono::steady_clock::now() < deadline) {
-        if (sub.Poll()) {
-          std::printf("lan peer (%s): all topics received\n",
-                      std::string(BackendName(options.backend)).c_str());
-          return 0;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
-      std::fprintf(stderr, "lan peer (%s): missing:%s\n",
-                   std::string(BackendName(options.backend)).c_str(), sub.Missing().c_str());
-      return 1;
-    }
-    std::fprintf(stderr, "unknown role '%s'\n", role.c_str());
-    return 2;
+    return RunAllTopicsPeer(*bus, argv[1], std::stol(argv[2]),
+                            "lan peer (" + std::string(BackendName(options.backend)) + ")");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lan peer: %s\n", e.what());
     return 3;
