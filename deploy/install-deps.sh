@@ -1,6 +1,18 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package datri needs to build, test and run. Idempotent; fails loudly.
+#   deploy/install-deps.sh [--no-torch]
+#   --no-torch  leave out libtorch and OpenBLAS (for -DDATRI_WITH_TORCH=OFF builds: no trainer,
+#               about 1 GB less); DATRI_WITH_TORCH=OFF in the environment does the same
 set -euo pipefail
+
+torch=${DATRI_WITH_TORCH:-ON}
+for arg in "$@"; do
+  case $arg in
+    --no-torch) torch=OFF ;;
+    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    *) echo "install-deps: unknown argument '$arg' (try --help)" >&2; exit 2 ;;
+  esac
+done
 
 if [[ $(id -u) -ne 0 ]]; then
   SUDO=sudo
@@ -16,13 +28,14 @@ PACKAGES=(
   nlohmann-json3-dev
   # middleware: Fast DDS 2.9 (+ generator, needs a JRE) and Cyclone DDS 0.10 (+ idlc, ddsperf)
   libfastrtps-dev libfastcdr-dev fastddsgen cyclonedds-dev cyclonedds-tools
-  # learning: libtorch; OpenBLAS so torch does not fall back to reference BLAS (20x slower)
-  libtorch-dev libopenblas0-pthread
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # scripts: the LAN and e2e tests use these (namespaces, kernel loss, report formatting)
   iproute2 iptables procps python3
 )
+
+# learning: libtorch; OpenBLAS so torch does not fall back to reference BLAS (20x slower)
+[[ $torch == OFF ]] || PACKAGES+=(libtorch-dev libopenblas0-pthread)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

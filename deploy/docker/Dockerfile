@@ -22,13 +22,10 @@ FROM ${BASE_IMAGE} AS build
 ARG DATRI_WITH_TORCH=ON
 ARG DATRI_JOBS=
 ENV DEBIAN_FRONTEND=noninteractive
-# Dependencies first (their own layer: rebuilt only when install-deps.sh changes). Without torch,
-# the torch packages are left out of the list install-deps.sh installs.
+# Dependencies first (their own layer: rebuilt only when install-deps.sh changes). Without torch
+# (DATRI_WITH_TORCH=OFF in the environment), install-deps.sh leaves the torch packages out.
 COPY deploy/install-deps.sh /tmp/install-deps.sh
-RUN if [ "$DATRI_WITH_TORCH" = "OFF" ]; then \
-      sed -i -e 's/\blibtorch-dev\b//' -e 's/\blibopenblas0-pthread\b//' /tmp/install-deps.sh; \
-    fi \
- && /tmp/install-deps.sh \
+RUN DATRI_WITH_TORCH="$DATRI_WITH_TORCH" /tmp/install-deps.sh \
  && apt-get clean && rm -rf /var/lib/apt/lists/*
 COPY . /src
 # The build tree lives outside /src so a host build folder in the context cannot interfere.

@@ -2,12 +2,16 @@
 # End-to-end container test: builds the datri image and runs a scenario with docker compose on a
 # private Docker daemon, then checks the estimator's metrics report.
 #
-#   deploy/docker/e2e.sh [--scenario NAME] [--direct] [--torch] [--keep] [--cache-layers]
-#                        [--reuse-image]
+#   deploy/docker/e2e.sh [--scenario NAME] [--direct] [--torch] [--training] [--keep]
+#                        [--cache-layers] [--reuse-image]
 #
 #   --scenario NAME  scenario in deploy/scenarios (default: smoke; needs env.num_agents: 2)
 #   --direct         network: direct (docker-compose.direct.yml: no channel service)
 #   --torch          build with libtorch and datri-trainer (default OFF: much faster)
+#   --training       online training in containers: implies --torch, starts the compose profile
+#                    `training` (the trainer service), scenario smoke_training unless --scenario
+#                    names another with system.online_training; checks that the trainer updated
+#                    after every episode and that the agents applied a version it pushed
 #   --keep           keep the temporary folder (daemon log, container logs, reports)
 #   --cache-layers   keep the daemon's data root (image layers) in the cache folder between runs
 #                    so a rerun only rebuilds what changed (default: everything is removed)
@@ -28,12 +32,13 @@ main() {
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 here=$root/deploy/docker
-scenario=smoke direct=0 torch=OFF keep=0 cache_layers=0 reuse=0 extra_compose=()
+scenario= direct=0 torch=OFF training=0 keep=0 cache_layers=0 reuse=0 extra_compose=()
 while (( $# )); do
   case $1 in
     --scenario) scenario=${2:?--scenario needs a name}; shift ;;
     --direct) direct=1 ;;
     --torch) torch=ON ;;
+    --training) training=1 torch=ON ;;
     --keep) keep=1 ;;
     --cache-layers) cache_layers=1 ;;
     --reuse-image) reuse=1 ;;
@@ -44,6 +49,7 @@ while (( $# )); do
   shift
 done
 
+[[ -n $scenario ]] || { scenario=smoke; (( training )) && scenario=smoke_training; }
 t0=$SECONDS
 step() { printf '\n[e2e %4ds] == %s\n' $((SECONDS - t0)) "$*"; }
 info() { printf '[e2e %4ds]    %s\n' $((SECONDS - t0)) "$*"; }
@@ -88,8 +94,10 @@ compose_up=0
 compose_files=(-f "$here/docker-compose.yml")
 (( direct )) && compose_files+=(-f "$here/docker-compose.direct.yml")
 for f in "${extra_compose[@]}"; do compose_files+=(-f "$(realpath "$f")"); done
+profiles=
+(( training )) && profiles=training
 compose() {
-  DATRI_IMAGE=$image DATRI_SCENARIO=$scenario DATRI_REPORTS=$work/reports \
+  COMPOSE_PROFILES=$profiles DATRI_IMAGE=$image DATRI_SCENARIO=$scenario DATRI_REPORTS=$work/reports \
     COMPOSE_PROJECT_NAME=$project "${compose_cmd[@]}" "${compose_files[@]}" "$@"
 }
 
@@ -274,6 +282,30 @@ EOF
 else
   n=$(grep -c '"episode_id"' "$metrics")
   [[ $n -eq $episodes ]] || fail "$n episodes in the report, expected $episodes"
+fi
+if (( training )); then
+  step "checking online training ($work/reports/trainer)"
+  progress=$work/reports/trainer/progress.jsonl
+  [[ -n ${cids[trainer]:-} ]] || fail "no trainer container (compose profile 'training')"
+  [[ -s $progress ]] || { ls -la "$work/reports/trainer" >&2; fail "the trainer wrote no progress.jsonl"; }
+  [[ -s $work/reports/trainer/checkpoint.pt && -s $work/reports/trainer/policy.dpol ]] ||
+    fail "the trainer wrote no checkpoint.pt / policy.dpol"
+  grep -Eq "applied policy version [1-9]" "$work/compose.log" || fail "no agent applied a pushed policy version"
+  grep -E "applied policy version" "$work/compose.log" | sed 's/^/             /' | head -6
+  python3 - "$progress" "$episodes" <<'EOF' || fail "trainer progress check failed"
+import json, math, sys
+ups = [json.loads(l) for l in open(sys.argv[1])]
+want = int(sys.argv[2])
+assert [u["version"] for u in ups] == list(range(1, want + 1)), [u["version"] for u in ups]
+for u in ups:
+    for k in ("policy_loss", "value_loss", "entropy", "approx_kl"):
+        assert math.isfinite(u[k]), (k, u)
+    assert u["sequences"] >= 2 and u["steps"] > 0, u
+later = [v for u in ups[1:] for v in u["behaviour_versions"]]
+assert max(later) >= 1, f"the agents never acted with pushed weights: {later}"
+print("             updates (version, behaviour versions, steps):",
+      [(u["version"], u["behaviour_versions"], u["steps"]) for u in ups])
+EOF
 fi
 info "report: $(cd "$work/reports" && echo *)"
 if (( keep )); then cp "$metrics" "$work/metrics.json"; fi

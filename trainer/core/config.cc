@@ -53,6 +53,9 @@ void VisitFields(TrainConfig& c, F&& f) {
   f("value_coef", c.value_coef);
   f("max_grad_norm", c.max_grad_norm);
   f("normalize_advantages", c.normalize_advantages);
+  f("imitation_updates", c.imitation_updates);
+  f("imitation_epochs", c.imitation_epochs);
+  f("imitation_expert_mix", c.imitation_expert_mix);
   f("value_normalization", c.value_normalization);
   f("normalize_observations", c.normalize_observations);
   f("normalize_states", c.normalize_states);
@@ -95,6 +98,9 @@ void Validate(const TrainConfig& c, std::string_view path) {
   CheckAbove(F("value_coef"), c.value_coef, 0.0, 100.0);
   CheckAbove(F("max_grad_norm"), c.max_grad_norm, 0.0, 1e6);
   CheckAbove(F("obs_clip"), c.obs_clip, 0.0, 1e6);
+  CheckRange(F("imitation_updates"), c.imitation_updates, 0, 1e9);
+  CheckRange(F("imitation_epochs"), c.imitation_epochs, 1, 1000);
+  CheckRange(F("imitation_expert_mix"), c.imitation_expert_mix, 0.0, 1.0);
 }
 
 TrainConfig LoadTrainConfig(const YAML::Node& node, std::string_view path) {

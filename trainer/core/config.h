@@ -51,6 +51,16 @@ struct TrainConfig {
   double max_grad_norm = 10.0;   // gradient-norm clip per network (0, 1e6]
   bool normalize_advantages = true;  // per-minibatch advantage standardisation
 
+  // --- imitation warm start (DAgger from the env's expert, VecEnv::ExpertActions) ---
+  // The first imitation_updates updates regress the actor's mean onto the expert's actions
+  // (masked MSE through the same chunked BPTT) instead of the PPO surrogate; the critic learns
+  // the returns of the executed actions as usual, so PPO starts with a fitted value function.
+  // In update u the executed action of each agent-step is the expert's with probability
+  // imitation_expert_mix * (1 - u / imitation_updates), else the actor's mean (DAgger).
+  int imitation_updates = 0;        // [0, 1e9]; 0 = plain MAPPO from scratch (the paper)
+  int imitation_epochs = 4;         // passes per imitation update [1, 1000]
+  double imitation_expert_mix = 1.0;  // initial expert probability [0, 1]
+
   // --- normalisation ---
   bool value_normalization = true;  // running mean/std of returns; critic predicts normalised
   bool normalize_observations = true;  // running mean/std of actor observations

@@ -73,6 +73,9 @@ class VecEnv {
   virtual void Step(const float* actions, const StepOutput& out) = 0;
   // The trainer's global step counter (one step = one Step of every env), for a curriculum.
   virtual void SetGlobalStep(std::int64_t /*global_step*/) {}
+  // Optional: an expert's actions [N*C*A] in [-1,1] for the current observations (between
+  // Reset/Step calls), the targets of the trainer's imitation warm start. False: no expert.
+  virtual bool ExpertActions(float* /*actions*/) const { return false; }
   // Optional: the full simulator state (including random generators), so a run resumed from a
   // checkpoint continues bit-identically. Return false when unsupported; the trainer then
   // resets the envs on resume (parameters are restored exactly, the world is not).

@@ -87,6 +87,18 @@ void ToyPointMassEnv::Reset(std::uint64_t seed, float* obs, float* state) {
   }
 }
 
+bool ToyPointMassEnv::ExpertActions(float* actions) const {
+  const std::size_t rows = static_cast<std::size_t>(cfg_.num_envs) * cfg_.num_agents;
+  const float speed = static_cast<float>(cfg_.speed);
+  for (std::size_t row = 0; row < rows; ++row) {
+    float* a = actions + row * kActionDim;
+    std::fill(a, a + kActionDim, 0.0f);
+    for (int k = 0; k < 2; ++k)
+      a[k] = std::clamp((g_[row * 2 + k] - p_[row * 2 + k]) / speed, -1.0f, 1.0f);
+  }
+  return true;
+}
+
 void ToyPointMassEnv::Step(const float* actions, const StepOutput& out) {
   const int C = cfg_.num_agents;
   const float speed = static_cast<float>(cfg_.speed);

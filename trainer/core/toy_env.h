@@ -33,6 +33,8 @@ class ToyPointMassEnv : public VecEnv {
   EnvSpec Spec() const override;
   void Reset(std::uint64_t seed, float* obs, float* state) override;
   void Step(const float* actions, const StepOutput& out) override;
+  // Straight to the goal at full speed: a = clip((g - p) / speed) on actions 0 and 1, 0 else.
+  bool ExpertActions(float* actions) const override;
   bool SaveState(std::string* bytes) const override;
   bool LoadState(std::string_view bytes) override;
 

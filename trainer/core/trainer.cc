@@ -268,6 +268,14 @@ struct Trainer::Impl {
     buf_adv.assign(TB, 0.0f);
     buf_ret.assign(TB, 0.0f);
     if (env) ResetEnvs(cfg.seed);
+    if (env && cfg.imitation_updates > 0) {
+      expert_actions.assign(static_cast<std::size_t>(B) * kActionDim, 0.0f);
+      if (!env->ExpertActions(expert_actions.data()))
+        throw ConfigError("trainer.imitation_updates",
+                          "value " + std::to_string(cfg.imitation_updates) +
+                              " needs an environment with an expert (VecEnv::ExpertActions); "
+                              "this one has none, use 0");
+    }
   }
 
   void ResetEnvs(std::uint64_t seed) {
@@ -295,7 +303,11 @@ struct Trainer::Impl {
     }
   }
 
-  void Collect(UpdateStats& st) {
+  // Imitation (expert_prob >= 0): buf_act holds the expert's actions (the regression targets)
+  // and each agent-step executes the expert's action with probability expert_prob, else the
+  // actor's mean; PPO (expert_prob < 0): sampled actions, executed and stored.
+  void Collect(UpdateStats& st, double expert_prob = -1.0) {
+    const bool imitate = expert_prob >= 0.0;
     torch::NoGradGuard guard;
     const torch::Tensor std_dev = torch::exp(actor->log_std.detach()).to(torch::kCPU);
     double reward_sum = 0.0;
@@ -337,6 +349,7 @@ struct Trainer::Impl {
       const float* ap = a.data_ptr<float>();
       for (std::size_t i = 0; i < env_actions.size(); ++i)
         env_actions[i] = std::clamp(ap[i], -1.0f, 1.0f);
+      if (imitate) ChooseImitationActions(mean, expert_prob, t);
 
       StepOutput out;
       out.obs = cur_obs.data();
@@ -393,6 +406,25 @@ struct Trainer::Impl {
     }
   }
 
+  // Stores the expert's actions as step t's targets and executes, per agent, the expert's action
+  // with probability expert_prob or the actor's (clipped) mean.
+  void ChooseImitationActions(const torch::Tensor& mean, double expert_prob, int t) {
+    env->ExpertActions(expert_actions.data());
+    std::memcpy(&buf_act[static_cast<std::size_t>(t) * B * kActionDim], expert_actions.data(),
+                sizeof(float) * B * kActionDim);
+    const torch::Tensor m = mean.contiguous();
+    const float* mp = m.data_ptr<float>();
+    const torch::Tensor u = torch::rand({B}, gen);
+    const float* up = u.data_ptr<float>();
+    for (int b = 0; b < B; ++b) {
+      const bool expert = up[b] < expert_prob;
+      for (int k = 0; k < kActionDim; ++k) {
+        const std::size_t i = static_cast<std::size_t>(b) * kActionDim + k;
+        env_actions[i] = expert ? expert_actions[i] : std::clamp(mp[i], -1.0f, 1.0f);
+      }
+    }
+  }
+
   // [T, B, ...] -> [L, K*B, ...] with chunk index k*B + b.
   torch::Tensor Chunk(const torch::Tensor& x) {
     const int64_t K = T / L;
@@ -411,7 +443,7 @@ struct Trainer::Impl {
   };
 
   // The rollout buffers as a batch (chunk index k*B + b).
-  void Optimize(UpdateStats& st) {
+  void Optimize(UpdateStats& st, bool imitate = false) {
     if (cfg.value_normalization) ret_rms.Update(buf_ret.data(), static_cast<int64_t>(T) * B);
     const int64_t K = T / L;
     Batch b;
@@ -424,11 +456,13 @@ struct Trainer::Impl {
     b.ret = Chunk(Blob(buf_ret, {T, B}));
     b.val_old = Chunk(Blob(buf_val, {T, B}));
     if (H > 0) b.h0 = Blob(buf_h, {K, L, B, H}).select(1, 0).reshape({K * B, H}).contiguous();
-    OptimizeBatch(b, cfg.num_minibatches, st);
+    OptimizeBatch(b, cfg.num_minibatches, st, imitate);
   }
 
-  // PPO epochs over a batch of chunks (shared by RunUpdate and UpdateFromSequences).
-  void OptimizeBatch(const Batch& b, int num_minibatches, UpdateStats& st) {
+  // PPO epochs over a batch of chunks (shared by RunUpdate and UpdateFromSequences). With
+  // imitate, the actor's loss is the masked squared error of its mean to b.act (the expert's
+  // actions) summed over the action dimensions; the critic's loss is unchanged.
+  void OptimizeBatch(const Batch& b, int num_minibatches, UpdateStats& st, bool imitate = false) {
     double lr_frac = 1.0;
     if (cfg.lr_decay)
       lr_frac = std::max(0.0, 1.0 - static_cast<double>(updates) / cfg.total_updates);
@@ -466,7 +500,8 @@ struct Trainer::Impl {
     const int M = num_minibatches;
     double pl = 0, vl = 0, ent = 0, kl = 0, cf = 0;
     int count = 0;
-    for (int epoch = 0; epoch < cfg.num_epochs; ++epoch) {
+    const int epochs = imitate ? cfg.imitation_epochs : cfg.num_epochs;
+    for (int epoch = 0; epoch < epochs; ++epoch) {
       const torch::Tensor perm = torch::randperm(chunks, gen, torch::kLong);
       for (int m = 0; m < M; ++m) {
         const int64_t lo = chunks * m / M, hi = chunks * (m + 1) / M;
@@ -474,9 +509,23 @@ struct Trainer::Impl {
         const torch::Tensor mean =
             actor->Sequence(obs.index_select(1, idx), start.index_select(1, idx),
                             h0.index_select(0, idx));
+        const torch::Tensor entropy = (0.5 + 0.5 * kLog2Pi + actor->log_std).sum();
+        const torch::Tensor mask = masked ? mask_all.index_select(1, idx) : torch::Tensor();
+        if (imitate) {
+          const torch::Tensor bc =
+              MaskedMean((mean - act.index_select(1, idx)).pow(2).sum(-1), mask);
+          actor_opt->zero_grad();
+          bc.backward();
+          torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
+          actor_opt->step();
+          pl += bc.item<double>();
+          ent += entropy.item<double>();
+          vl += CriticStep(state, ret, val_old, idx, mask);
+          ++count;
+          continue;
+        }
         const torch::Tensor logp = LogProb(act.index_select(1, idx), mean, actor->log_std);
         torch::Tensor adv = adv_all.index_select(1, idx);
-        const torch::Tensor mask = masked ? mask_all.index_select(1, idx) : torch::Tensor();
         if (cfg.normalize_advantages) {
           if (masked) {
             const torch::Tensor n = mask.sum();
@@ -494,29 +543,16 @@ struct Trainer::Impl {
           st.initial_max_abs_log_ratio = d.max().item<double>();
         }
         const SurrogateOut s = Surrogate(logp, logp_old_mb, adv, cfg.clip_ratio, mask);
-        const torch::Tensor entropy = (0.5 + 0.5 * kLog2Pi + actor->log_std).sum();
         const torch::Tensor actor_loss = s.loss - cfg.entropy_coef * entropy;
         actor_opt->zero_grad();
         actor_loss.backward();
         torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
         actor_opt->step();
 
-        const torch::Tensor v = critic->forward(state.index_select(1, idx));
-        const torch::Tensor target = ret.index_select(1, idx);
-        torch::Tensor err = (v - target).pow(2);
-        if (cfg.clip_value_loss) {
-          const torch::Tensor vo = val_old.index_select(1, idx);
-          const torch::Tensor vc = vo + (v - vo).clamp(-cfg.value_clip, cfg.value_clip);
-          err = torch::max(err, (vc - target).pow(2));
-        }
-        const torch::Tensor value_loss = 0.5 * MaskedMean(err, mask);
-        critic_opt->zero_grad();
-        (cfg.value_coef * value_loss).backward();
-        torch::nn::utils::clip_grad_norm_(critic->parameters(), cfg.max_grad_norm);
-        critic_opt->step();
+        const double value_loss = CriticStep(state, ret, val_old, idx, mask);
 
         pl += s.loss.item<double>();
-        vl += value_loss.item<double>();
+        vl += value_loss;
         ent += entropy.item<double>();
         kl += s.approx_kl.item<double>();
         cf += s.clip_fraction.item<double>();
@@ -530,6 +566,26 @@ struct Trainer::Impl {
     st.clip_fraction = cf / count;
   }
 
+  // One optimiser step of the critic on the chunks idx (normalised units); returns its loss.
+  double CriticStep(const torch::Tensor& state, const torch::Tensor& ret,
+                    const torch::Tensor& val_old, const torch::Tensor& idx,
+                    const torch::Tensor& mask) {
+    const torch::Tensor v = critic->forward(state.index_select(1, idx));
+    const torch::Tensor target = ret.index_select(1, idx);
+    torch::Tensor err = (v - target).pow(2);
+    if (cfg.clip_value_loss) {
+      const torch::Tensor vo = val_old.index_select(1, idx);
+      const torch::Tensor vc = vo + (v - vo).clamp(-cfg.value_clip, cfg.value_clip);
+      err = torch::max(err, (vc - target).pow(2));
+    }
+    const torch::Tensor value_loss = 0.5 * MaskedMean(err, mask);
+    critic_opt->zero_grad();
+    (cfg.value_coef * value_loss).backward();
+    torch::nn::utils::clip_grad_norm_(critic->parameters(), cfg.max_grad_norm);
+    critic_opt->step();
+    return value_loss.item<double>();
+  }
+
   UpdateStats RunUpdate() {
     const auto t0 = std::chrono::steady_clock::now();
     UpdateStats st;
@@ -538,10 +594,15 @@ struct Trainer::Impl {
     // Curriculum hook: the env counts vector steps (one Step of every env), we count env steps.
     if (!env) throw std::logic_error("Trainer::RunUpdate: this trainer has no env");
     env->SetGlobalStep(global_step / N);
-    Collect(st);
+    st.imitation = updates < cfg.imitation_updates;
+    const double expert_prob =
+        st.imitation ? cfg.imitation_expert_mix *
+                           (1.0 - static_cast<double>(updates) / cfg.imitation_updates)
+                     : -1.0;
+    Collect(st, expert_prob);
     const auto t1 = std::chrono::steady_clock::now();
     st.rollout_seconds = std::chrono::duration<double>(t1 - t0).count();
-    Optimize(st);
+    Optimize(st, st.imitation);
     ++updates;
     st.update = updates;
     st.global_step = global_step;
@@ -996,6 +1057,7 @@ struct Trainer::Impl {
   std::vector<float> cur_obs, cur_state, cur_h, cur_start;
   // Env output scratch.
   std::vector<float> final_state, env_reward, env_actions;
+  std::vector<float> expert_actions;  // [B*7], imitation targets of the current step
   std::vector<std::uint8_t> env_term, env_trunc;
   std::vector<EpisodeInfo> env_episode;
   // Rollout [T, B, ...].

@@ -197,11 +197,19 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
     double eta = 1e30;
     if (tf.run.steps > 0) eta = std::min(eta, (tf.run.steps - r.global_step) / std::max(rate, 1e-9));
     if (tf.run.wall_s > 0) eta = std::min(eta, tf.run.wall_s - r.wall_s);
-    char line[320];
+    if (!s.imitation && trainer.num_updates() == tf.trainer.imitation_updates + 1 &&
+        tf.trainer.imitation_updates > 0) {
+      if (tty) std::fprintf(stderr, "\n");
+      spdlog::info("imitation warm start done after {} updates; PPO from here",
+                   tf.trainer.imitation_updates);
+    }
+    const std::string phase =
+        s.imitation ? fmt::format("imitation (bc loss {:.4f}) | ", s.policy_loss) : std::string();
+    char line[360];
     std::snprintf(line, sizeof(line),
-                  "upd %lld | step %s%s%s | %s env-steps | %s fps | ETA %s | return %.2f | valid "
+                  "%supd %lld | step %s%s%s | %s env-steps | %s fps | ETA %s | return %.2f | valid "
                   "%.1f%% | len %.0f | kl %.4f | level %.2f",
-                  static_cast<long long>(r.update), Human(r.global_step).c_str(),
+                  phase.c_str(), static_cast<long long>(r.update), Human(r.global_step).c_str(),
                   tf.run.steps > 0 ? "/" : "",
                   tf.run.steps > 0 ? Human(tf.run.steps).c_str() : "",
                   Human(r.env_steps).c_str(), Human(s.fps).c_str(), Duration(eta).c_str(),

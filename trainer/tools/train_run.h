@@ -59,6 +59,7 @@ class TimedEnv final : public VecEnv {
     global_step_ = global_step;
     inner_.SetGlobalStep(global_step);
   }
+  bool ExpertActions(float* actions) const override { return inner_.ExpertActions(actions); }
   bool SaveState(std::string* bytes) const override { return inner_.SaveState(bytes); }
   bool LoadState(std::string_view bytes) override { return inner_.LoadState(bytes); }
 

@@ -16,6 +16,7 @@ if(DATRI_WITH_TORCH)
     ppo_test.cc
     training_test.cc
     checkpoint_test.cc
+    imitation_test.cc
     ../agents/policy_torch_equivalence_test.cc)
   datri_target_defaults(trainer_torch_test)
   target_link_libraries(trainer_torch_test PRIVATE datri_trainer_core datri_agents_policy

@@ -52,6 +52,15 @@ TEST(TrainConfig, ValidationNamesTheField) {
   c = TrainConfig{};
   c.max_grad_norm = -1;
   EXPECT_EQ(FieldOf(c), "trainer.max_grad_norm");
+  c = TrainConfig{};
+  c.imitation_updates = -1;
+  EXPECT_EQ(FieldOf(c), "trainer.imitation_updates");
+  c = TrainConfig{};
+  c.imitation_epochs = 0;
+  EXPECT_EQ(FieldOf(c), "trainer.imitation_epochs");
+  c = TrainConfig{};
+  c.imitation_expert_mix = 1.5;
+  EXPECT_EQ(FieldOf(c), "trainer.imitation_expert_mix");
 }
 
 TEST(TrainConfig, YamlLoadingRejectsUnknownKeysAndWrongTypes) {

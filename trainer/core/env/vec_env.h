@@ -60,6 +60,9 @@ class VectorEnv final : public VecEnv {
 
   // Curriculum: levels follow the global step counter (applied at each world's next episode).
   void SetGlobalStep(std::int64_t global_step) override;
+  // The scripted baseline (agents/core/scripted_policy.h) on each agent's current view: the
+  // expert of the trainer's imitation warm start.
+  bool ExpertActions(float* actions) const override;
   const CurriculumLevels& levels() const { return levels_; }
 
   const EnvConfig& config() const { return config_; }

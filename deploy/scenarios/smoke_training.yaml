@@ -1,0 +1,18 @@
+# The smoke scenario with online training: the agents start from the shipped noisy-reward policy,
+# datri-trainer updates it after every episode and pushes the weights (PolicyWeights), the agents
+# apply each new version at their next episode start. For the containers' training profile
+# (deploy/docker/e2e.sh --training) and quick checks of the online loop.
+env:
+  num_agents: 2
+  episode_s: 5.0
+system:
+  network: emulated
+  dds: fastdds
+  domain_id: 43
+  policy: trainer/policies/noisy.policy
+  online_training: true
+  episodes: 3
+  time_scale: 2.0
+  output: datri-out/smoke_training
+  seed: 7
+  settle_s: 10
