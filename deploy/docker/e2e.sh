@@ -296,7 +296,9 @@ if (( training )); then
 import json, math, sys
 ups = [json.loads(l) for l in open(sys.argv[1])]
 want = int(sys.argv[2])
-assert [u["version"] for u in ups] == list(range(1, want + 1)), [u["version"] for u in ups]
+# One update per episode, versions counting on from the starting policy's version.
+vs = [u["version"] for u in ups]
+assert len(vs) == want and vs == list(range(vs[0], vs[0] + want)), vs
 for u in ups:
     for k in ("policy_loss", "value_loss", "entropy", "approx_kl"):
         assert math.isfinite(u[k]), (k, u)

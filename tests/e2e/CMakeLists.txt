@@ -16,6 +16,12 @@ endif()
 # scratch on a private daemon, so it is slow: one hour at most.
 add_test(NAME docker_e2e COMMAND ${PROJECT_SOURCE_DIR}/deploy/docker/e2e.sh)
 set_tests_properties(docker_e2e PROPERTIES LABELS e2e TIMEOUT 3600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The torch image and the compose `training` profile: datri-trainer in a container updates the
+# policy after every episode and the agents' containers apply the pushed weights (~15 min image
+# build on 2 cores).
+add_test(NAME docker_e2e_training COMMAND ${PROJECT_SOURCE_DIR}/deploy/docker/e2e.sh --training)
+set_tests_properties(docker_e2e_training PROPERTIES LABELS e2e TIMEOUT 3600 SKIP_RETURN_CODE 77
+                     RUN_SERIAL TRUE)
 
 if(TARGET datri_lan_peer AND TARGET datri-target AND TARGET datri-agent AND TARGET datri-channel
    AND TARGET datri-estimator)

@@ -512,8 +512,7 @@ struct Trainer::Impl {
         const torch::Tensor entropy = (0.5 + 0.5 * kLog2Pi + actor->log_std).sum();
         const torch::Tensor mask = masked ? mask_all.index_select(1, idx) : torch::Tensor();
         if (imitate) {
-          const torch::Tensor bc =
-              MaskedMean((mean - act.index_select(1, idx)).pow(2).sum(-1), mask);
+          const torch::Tensor bc = MaskedMean(ImitationError(mean, act.index_select(1, idx)), mask);
           actor_opt->zero_grad();
           bc.backward();
           torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
@@ -564,6 +563,16 @@ struct Trainer::Impl {
     st.entropy = ent / count;
     st.approx_kl = kl / count;
     st.clip_fraction = cf / count;
+  }
+
+  // Squared error of the actor's mean to the expert's action, summed over the action dims. An
+  // expert action at the bound (+-1) is met by any mean beyond it (the env clips), so that side
+  // costs nothing: the capacity goes to the actions that matter, not to matching a saturation.
+  static torch::Tensor ImitationError(const torch::Tensor& mean, const torch::Tensor& target) {
+    torch::Tensor e = mean - target;
+    const torch::Tensor past = ((target >= 1.0f - 1e-6f) & (e > 0)) | ((target <= -1.0f + 1e-6f) & (e < 0));
+    e = torch::where(past, torch::zeros_like(e), e);
+    return e.pow(2).sum(-1);
   }
 
   // One optimiser step of the critic on the chunks idx (normalised units); returns its loss.

@@ -40,6 +40,7 @@ struct Args {
   std::int64_t steps = -1;
   double wall_s = -1.0;
   int checkpoint_every = -1;
+  int snapshot_every = 0;
   long long seed = -1;
   bool no_tty = false;
   double curriculum_fit = -1.0;
@@ -219,6 +220,11 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
     else spdlog::info("{}", line);
     if (tf.run.checkpoint_every > 0 && s.update % tf.run.checkpoint_every == 0)
       trainer.SaveCheckpoint(ckpt);
+    if (a.snapshot_every > 0 && s.update % a.snapshot_every == 0) {
+      fs::create_directories(fs::path(a.out) / "snapshots");
+      trainer.ExportPolicy(
+          (fs::path(a.out) / "snapshots" / fmt::format("update_{:06d}.datri", s.update)).string());
+    }
   }
   if (tty) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -262,6 +268,10 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint-every", a.checkpoint_every, "updates between checkpoints (0: final "
                                                            "only; default run.checkpoint_every)")
       ->check(CLI::Range(0, 1'000'000));
+  app.add_option("--snapshot-every", a.snapshot_every,
+                 "also export the policy every this many updates to <out>/snapshots/"
+                 "update_NNNNNN.datri (0: none), to pick a policy by datri-eval's metrics, which "
+                 "the training return does not track")->check(CLI::Range(0, 1'000'000));
   app.add_option("--seed", a.seed, "seed (default trainer.seed)")
       ->check(CLI::Range(0LL, 1LL << 62));
   app.add_option("--curriculum-fit", a.curriculum_fit,
