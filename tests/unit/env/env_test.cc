@@ -123,6 +123,24 @@ TEST(VectorEnv, RewardPathChangesRewardsNeverObservations) {
   EXPECT_GT(reward_diff, 1.0);  // the noisy and clean geometry give different r_tri and r_img
 }
 
+// The trainer's imitation expert is the scripted baseline on each agent's own view: the same
+// actions as the evaluated baseline at every step, within [-1, 1].
+TEST(VectorEnv, ExpertActionsAreTheScriptedBaseline) {
+  VectorEnv env(FullDifficulty(), 3, 1);
+  Buffers b(env);
+  env.Reset(9, b.obs.data(), b.state.data());
+  ScriptedEvalPolicy scripted;
+  std::vector<std::uint8_t> start(3, 0);
+  std::vector<float> expert(b.actions.size(), 2.0f);
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(env.ExpertActions(expert.data()));
+    scripted.Act(env, b.obs.data(), start.data(), b.actions.data());
+    ASSERT_EQ(expert, b.actions) << "step " << k;
+    for (float a : expert) ASSERT_LE(std::abs(a), 1.0f);
+    env.Step(b.actions.data(), b.Out());
+  }
+}
+
 TEST(VectorEnv, TimeLimitIsATruncationWithFinalState) {
   EnvConfig cfg = FullDifficulty();
   cfg.episode_s = 0.5;  // 15 steps

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <algorithm>
 #include <sstream>
 
@@ -102,6 +104,34 @@ TEST(TrainFile, ShippedConditionsDifferOnlyInTheirSetting) {
   t.env.observation.stack_k = 1;
   EXPECT_EQ(SummarizeEnvConfig(t.env), SummarizeEnvConfig(noisy.env));
   EXPECT_EQ(TrainConfigToYaml(t.trainer), TrainConfigToYaml(noisy.trainer));
+}
+
+// Every run file in trainer/configs (the conditions and the shipped policy's warm-start stages)
+// loads and validates; the stages train the paper's noisy condition (perception reward, AoI, GRU,
+// multi-source covariance) and hand over at the updates their imitation_updates say.
+TEST(TrainFile, EveryShippedConfigLoads) {
+  const std::filesystem::path dir = DATRI_SOURCE_DIR "/trainer/configs";
+  int n = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(LoadTrainFileFromPath(e.path().string()));
+    ++n;
+  }
+  EXPECT_GE(n, 8);
+  const std::string ws = DATRI_SOURCE_DIR "/trainer/configs/warmstart/";
+  const TrainFile s1 = LoadTrainFileFromPath(ws + "1_imitation.yaml");
+  const TrainFile s2 = LoadTrainFileFromPath(ws + "2_dagger.yaml");
+  const TrainFile s3 = LoadTrainFileFromPath(ws + "3_ppo.yaml");
+  for (const TrainFile* t : {&s1, &s2, &s3}) {
+    EXPECT_EQ(t->env.reward.path, agents::RewardPath::kPerception);
+    EXPECT_TRUE(t->env.observation.use_aoi);
+    EXPECT_EQ(t->trainer.architecture, "gru");
+    EXPECT_EQ(t->env.estimator.covariance_model, estimator::CovarianceModel::kMultiSource);
+  }
+  EXPECT_EQ(s1.trainer.imitation_updates * s1.trainer.rollout_length, s1.run.steps);
+  EXPECT_EQ(s2.trainer.imitation_updates * s2.trainer.rollout_length, s2.run.steps);
+  EXPECT_EQ(s3.trainer.imitation_updates, s2.trainer.imitation_updates);  // PPO from there on
 }
 
 TEST(TrainFile, CurveCsvHasOneColumnPerValue) {
