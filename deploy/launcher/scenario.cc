@@ -129,6 +129,9 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& file) {
   YAML::Node env = root["env"] ? root["env"] : YAML::Node(YAML::NodeType::Map);
   s.env = trainer::LoadEnvConfig(env, "env");
   if (s.system.episode_s >= 0.0) s.env.episode_s = s.system.episode_s;
+  // The processes run every episode at system.curriculum_level (EpisodeStart carries it), never
+  // on the training ramps: the env says so too, so summaries and reports show the level used.
+  s.env.curriculum.pinned_level = s.system.curriculum_level;
   trainer::Validate(s.env);
   return s;
 }
