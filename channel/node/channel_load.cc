@@ -95,15 +95,7 @@ int RunLoad(const deploy::Scenario& sc, bus::Bus& bus, const LoadArgs& a) {
     deploy::SpawnFromSeed(sc.env, seed, sc.system.curriculum_level, motion, spawn.data(), dyn.data());
     Rng rng = Rng::Derive(seed, 77);
 
-    bus::Episode ep;
-    ep.header = {0, seq++, deploy::WallNowNs()};
-    ep.episode_id = id;
-    ep.seed = seed;
-    ep.curriculum_level = sc.system.curriculum_level;
-    ep.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kStart);
-    ep.num_agents = static_cast<std::uint32_t>(n);
-    ep.steps = steps;
-    ep.start_time_ns = ep.header.gen_time_ns + static_cast<std::int64_t>(0.3e9);
+    const bus::Episode ep = deploy::EpisodeStartMsg(sc, id, seed, steps, seq++, 0.3);
     episode_pub.Publish(ep);
     spdlog::info("channel-load: episode {}/{}: {} steps of {:.2f} ms", id + 1, sc.system.episodes,
                  steps, step_wall_s * 1e3);

@@ -41,6 +41,20 @@ trainer::CurriculumLevels PinnedLevels(double level) {
   return l;
 }
 
+bus::Episode EpisodeStartMsg(const Scenario& s, std::uint32_t id, std::uint64_t seed,
+                             std::uint32_t steps, std::uint64_t seq, double lead_s) {
+  bus::Episode ep;
+  ep.header = {0, seq, WallNowNs()};
+  ep.episode_id = id;
+  ep.seed = seed;
+  ep.curriculum_level = s.system.curriculum_level;
+  ep.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kStart);
+  ep.num_agents = static_cast<std::uint32_t>(s.env.num_agents);
+  ep.steps = steps;
+  ep.start_time_ns = ep.header.gen_time_ns + static_cast<std::int64_t>(lead_s * 1e9);
+  return ep;
+}
+
 void SpawnFromSeed(const trainer::EnvConfig& env, std::uint64_t seed, double level,
                    target::TargetMotion& target, agents::AgentState* agents,
                    agents::DynamicsParams* dynamics) {

@@ -61,6 +61,12 @@ void SpawnFromSeed(const trainer::EnvConfig& env, std::uint64_t seed, double lev
                    target::TargetMotion& target, agents::AgentState* agents,
                    agents::DynamicsParams* dynamics);
 
+// The EpisodeStart message of episode id (the target's; datri-channel-load plays the target):
+// seed, level and agent count of the scenario, the start lead_s after now, so that every process
+// has set the episode up by then.
+bus::Episode EpisodeStartMsg(const Scenario& s, std::uint32_t id, std::uint64_t seed,
+                             std::uint32_t steps, std::uint64_t seq, double lead_s);
+
 // ---- Bus.
 // The bus of one process: vendor from the scenario (per-process override), domain from the
 // scenario, then DATRI_DDS / DATRI_DDS_DOMAIN / ... from the environment take precedence.

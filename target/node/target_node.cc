@@ -119,17 +119,7 @@ int TargetNode::Run() {
     lost_s_.assign(n, 0.0);
     ready_.assign(n, false);
 
-    bus::Episode ep;
-    ep.header = {0, seq_++, deploy::WallNowNs()};
-    ep.episode_id = id;
-    ep.seed = seed;
-    ep.curriculum_level = sc_.system.curriculum_level;
-    ep.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kStart);
-    ep.num_agents = static_cast<std::uint32_t>(n);
-    ep.steps = steps;
-    // The start lies a little ahead so that every process has set the episode up.
-    const double lead_s = 0.3;
-    ep.start_time_ns = ep.header.gen_time_ns + static_cast<std::int64_t>(lead_s * 1e9);
+    bus::Episode ep = deploy::EpisodeStartMsg(sc_, id, seed, steps, seq_++, 0.3);
     episode_pub_.Publish(ep);
     if (!WaitReady(id, sc_.system.settle_s))
       spdlog::warn("episode {}: not every agent reported ready within {} s", id, sc_.system.settle_s);

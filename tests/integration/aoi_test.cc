@@ -26,6 +26,7 @@
 
 #include <gtest/gtest.h>
 
+#include "deploy/launcher/node_support.h"
 #include "deploy/launcher/scenario.h"
 #include "idl/bus.h"
 #include "tests/integration/launch_support.h"
@@ -142,12 +143,6 @@ struct Estimate {
   std::vector<std::int64_t> aoi_ns;
 };
 
-std::int64_t NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 TEST(IntegrationAoi, AgeOfInformationMatchesTheConfiguredChannel) {
   TempDir out("datri-aoi");
   const std::vector<std::string> sets = {
@@ -196,7 +191,7 @@ TEST(IntegrationAoi, AgeOfInformationMatchesTheConfiguredChannel) {
       FAIL() << "datri-launch did not finish in 120 s:\n" << TailOfFile(log, 30);
     }
     target_sub.WaitFor(std::chrono::milliseconds(2));
-    const std::int64_t now = NowNs();
+    const std::int64_t now = deploy::WallNowNs();
     // Link packets first: what arrived by now is held when the tick taken now is processed.
     for (const auto& l : link_sub.Take())
       if (l.dst_id == 0 && l.src_id == 1)

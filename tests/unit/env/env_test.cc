@@ -123,18 +123,23 @@ TEST(VectorEnv, RewardPathChangesRewardsNeverObservations) {
   EXPECT_GT(reward_diff, 1.0);  // the noisy and clean geometry give different r_tri and r_img
 }
 
-// The trainer's imitation expert is the scripted baseline on each agent's own view: the same
-// actions as the evaluated baseline at every step, within [-1, 1].
+// The trainer's imitation expert is the scripted baseline on each agent's own view: at every
+// step the actions of agents::ScriptedAction on View(e, i) with the default gains, in [-1, 1].
 TEST(VectorEnv, ExpertActionsAreTheScriptedBaseline) {
   VectorEnv env(FullDifficulty(), 3, 1);
   Buffers b(env);
   env.Reset(9, b.obs.data(), b.state.data());
-  ScriptedEvalPolicy scripted;
-  std::vector<std::uint8_t> start(3, 0);
+  const int c = env.num_agents();
   std::vector<float> expert(b.actions.size(), 2.0f);
   for (int k = 0; k < 200; ++k) {
     ASSERT_TRUE(env.ExpertActions(expert.data()));
-    scripted.Act(env, b.obs.data(), start.data(), b.actions.data());
+    for (int e = 0; e < env.num_envs(); ++e)
+      for (int i = 0; i < c; ++i) {
+        const agents::Action a = agents::ScriptedAction(env.View(e, i), env.config().agent,
+                                                        env.config().reward, agents::ScriptedConfig{});
+        for (int d = 0; d < kActionDim; ++d)
+          b.actions[(static_cast<std::size_t>(e) * c + i) * kActionDim + d] = static_cast<float>(a[d]);
+      }
     ASSERT_EQ(expert, b.actions) << "step " << k;
     for (float a : expert) ASSERT_LE(std::abs(a), 1.0f);
     env.Step(b.actions.data(), b.Out());

@@ -7,14 +7,7 @@ namespace datri::trainer {
 
 void ScriptedEvalPolicy::Act(const VectorEnv& env, const float* /*obs*/,
                              const std::uint8_t* /*episode_start*/, float* actions) {
-  const int n = env.num_envs(), c = env.num_agents();
-  for (int e = 0; e < n; ++e)
-    for (int i = 0; i < c; ++i) {
-      const agents::Action a = agents::ScriptedAction(env.View(e, i), env.config().agent,
-                                                      env.config().reward, config_);
-      float* out = actions + (static_cast<std::size_t>(e) * c + i) * kActionDim;
-      for (int k = 0; k < kActionDim; ++k) out[k] = static_cast<float>(a[k]);
-    }
+  env.ScriptedActions(config_, actions);
 }
 
 FileEvalPolicy::FileEvalPolicy(const std::string& path, const VectorEnv& env)

@@ -13,7 +13,6 @@
 #include "agents/core/frames.h"
 #include "agents/core/record.h"
 #include "agents/core/reward.h"
-#include "agents/core/scripted_policy.h"
 #include "channel/core/delay_stream.h"
 #include "channel/core/dual_path.h"
 #include "estimator/core/triangulation.h"
@@ -133,15 +132,19 @@ void VectorEnv::SetGlobalStep(std::int64_t global_step) {
   levels_ = LevelsAt(config_.curriculum, static_cast<double>(global_step));
 }
 
-bool VectorEnv::ExpertActions(float* actions) const {
+void VectorEnv::ScriptedActions(const agents::ScriptedConfig& config, float* actions) const {
   const int c = config_.num_agents;
   for (int e = 0; e < num_envs_; ++e)
     for (int i = 0; i < c; ++i) {
-      const agents::Action a = agents::ScriptedAction(View(e, i), config_.agent, config_.reward,
-                                                      agents::ScriptedConfig{});
+      const agents::Action a =
+          agents::ScriptedAction(View(e, i), config_.agent, config_.reward, config);
       float* out = actions + (static_cast<std::size_t>(e) * c + i) * kActionDim;
       for (int k = 0; k < kActionDim; ++k) out[k] = static_cast<float>(a[k]);
     }
+}
+
+bool VectorEnv::ExpertActions(float* actions) const {
+  ScriptedActions(agents::ScriptedConfig{}, actions);
   return true;
 }
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "agents/core/observation.h"
+#include "agents/core/scripted_policy.h"
 #include "estimator/core/metrics.h"
 #include "target/core/target_motion.h"
 #include "trainer/core/env/curriculum.h"
@@ -61,8 +62,10 @@ class VectorEnv final : public VecEnv {
   // Curriculum: levels follow the global step counter (applied at each world's next episode).
   void SetGlobalStep(std::int64_t global_step) override;
   // The scripted baseline (agents/core/scripted_policy.h) on each agent's current view: the
-  // expert of the trainer's imitation warm start.
+  // expert of the trainer's imitation warm start (default ScriptedConfig).
   bool ExpertActions(float* actions) const override;
+  // The scripted baseline with the given gains for every (world, agent): actions [N*C*7].
+  void ScriptedActions(const agents::ScriptedConfig& config, float* actions) const;
   const CurriculumLevels& levels() const { return levels_; }
 
   const EnvConfig& config() const { return config_; }
