@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <mutex>
 #include <stdexcept>
+
+#include <malloc.h>
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/rng.h"
@@ -21,6 +24,20 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093453;
 constexpr int kCheckpointFormat = 1;
+
+// libtorch frees and reallocates tensors of several MiB on every op of the PPO update. With
+// glibc's defaults those blocks are mmap'ed and unmapped each time, so every op pays page faults
+// on fresh zeroed pages: on the 2-core machine that was half of the update's wall time (sys time
+// 13 s of a 25 s benchmark) and throughput doubled once freed memory stayed in the process.
+// Process-wide, once; the cost is that the peak heap is not returned to the kernel while training.
+void KeepFreedTensorMemory() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    constexpr int kOneGiB = 1 << 30;
+    mallopt(M_MMAP_THRESHOLD, kOneGiB);
+    mallopt(M_TRIM_THRESHOLD, kOneGiB);
+  });
+}
 
 torch::Tensor Activate(const torch::Tensor& x, bool relu) {
   return relu ? torch::relu(x) : torch::tanh(x);
@@ -84,19 +101,34 @@ struct ActorImpl : torch::nn::Module {
   torch::Tensor Sequence(const torch::Tensor& obs, const torch::Tensor& starts,
                          const torch::Tensor& h0) {
     torch::Tensor x = Encode(obs);
-    if (recurrent) {
-      const int64_t L = obs.size(0);
-      std::vector<torch::Tensor> outs;
-      outs.reserve(static_cast<std::size_t>(L));
-      torch::Tensor h = h0;
-      for (int64_t t = 0; t < L; ++t) {
-        h = h * (1.0 - starts[t]).unsqueeze(1);
-        h = gru->forward(x[t], h);
-        outs.push_back(h);
-      }
-      x = torch::stack(outs);
-    }
+    if (recurrent) x = GruSequence(x, starts, h0);
     return head->forward(x);
+  }
+
+  // The GRUCell's equations (torch's gate order r, z, n) unrolled over a chunk. The input
+  // projection of all L steps is one matrix product instead of L small ones; only the
+  // hidden-to-hidden product stays in the loop. ppo_test checks it against the rollout's
+  // step-by-step GRUCell.
+  torch::Tensor GruSequence(const torch::Tensor& x, const torch::Tensor& starts,
+                            const torch::Tensor& h0) {
+    const int64_t L = x.size(0);
+    const std::vector<torch::Tensor> gi =
+        torch::linear(x, gru->weight_ih, gru->bias_ih).unbind(0);
+    const std::vector<torch::Tensor> keep = (1.0 - starts).unsqueeze(2).unbind(0);
+    std::vector<torch::Tensor> outs;
+    outs.reserve(static_cast<std::size_t>(L));
+    torch::Tensor h = h0;
+    for (int64_t t = 0; t < L; ++t) {
+      h = h * keep[t];
+      const std::vector<torch::Tensor> i = gi[t].chunk(3, 1);
+      const std::vector<torch::Tensor> g = torch::linear(h, gru->weight_hh, gru->bias_hh).chunk(3, 1);
+      const torch::Tensor r = torch::sigmoid(i[0] + g[0]);
+      const torch::Tensor z = torch::sigmoid(i[1] + g[1]);
+      const torch::Tensor n = torch::tanh(i[2] + r * g[2]);
+      h = n + z * (h - n);
+      outs.push_back(h);
+    }
+    return torch::stack(outs);
   }
 
   bool recurrent = true;
@@ -216,6 +248,7 @@ struct Trainer::Impl {
                           "libtorch build or no GPU visible); use 'cpu'");
       device = torch::Device(torch::kCUDA);
     }
+    KeepFreedTensorMemory();
     torch::set_num_threads(cfg.num_threads);
     N = spec.num_envs;
     B = N * spec.num_agents;
