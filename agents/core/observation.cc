@@ -148,6 +148,13 @@ void FrameStack::Push(const float* frame) {
               sizeof(float) * frame_dim_);
 }
 
+bool FrameStack::Restore(int head, const std::vector<float>& history) {
+  if (head < 0 || head >= capacity_ || history.size() != frames_.size()) return false;
+  head_ = head;
+  frames_ = history;
+  return true;
+}
+
 void FrameStack::Write(float* out) const {
   for (int f = 0; f < k_; ++f) {
     const int slot = ((head_ - f * skip_) % capacity_ + capacity_) % capacity_;

@@ -83,6 +83,12 @@ class FrameStack {
   // Writes K * frame_dim floats, newest first.
   void Write(float* out) const;
   int frame_dim() const { return frame_dim_; }
+  // The whole history, for simulator snapshots: the newest frame's slot and all slots.
+  int head() const { return head_; }
+  const std::vector<float>& history() const { return frames_; }
+  // Restores what head() and history() gave for a stack of the same shape; false (and
+  // unchanged) when the shape differs or head is out of range.
+  bool Restore(int head, const std::vector<float>& history);
 
  private:
   int frame_dim_, k_, skip_, capacity_;

@@ -954,7 +954,7 @@ struct Trainer::Impl {
       throw std::runtime_error("checkpoint: cannot rename " + tmp + " to " + path);
   }
 
-  void Load(const std::string& path) {
+  bool Load(const std::string& path) {
     torch::serialize::InputArchive ar;
     ar.load_from(path);
     torch::Tensor counters;
@@ -1024,6 +1024,7 @@ struct Trainer::Impl {
     } else if (env) {
       ResetEnvs(Rng::Derive(cfg.seed, static_cast<std::uint64_t>(updates))());
     }
+    return restored;
   }
 
   void Forward(const float* obs, const float* h_in, int rows, float* mean_out, float* h_out) {
@@ -1124,7 +1125,7 @@ std::int64_t Trainer::num_updates() const { return impl_->updates; }
 const TrainConfig& Trainer::config() const { return impl_->cfg; }
 int Trainer::hidden_size() const { return impl_->H; }
 void Trainer::SaveCheckpoint(const std::string& path) const { impl_->Save(path); }
-void Trainer::LoadCheckpoint(const std::string& path) { impl_->Load(path); }
+bool Trainer::LoadCheckpoint(const std::string& path) { return impl_->Load(path); }
 
 TrainConfig Trainer::ReadCheckpointConfig(const std::string& path) {
   torch::serialize::InputArchive ar;

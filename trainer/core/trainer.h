@@ -122,8 +122,9 @@ class Trainer {
   void SaveCheckpoint(const std::string& path) const;
   // Restores a checkpoint written by a trainer with the same network shapes and env spec
   // (throws std::runtime_error naming the mismatch). The next RunUpdate then continues exactly
-  // as the saved run would have (bit-identical when the env supports LoadState).
-  void LoadCheckpoint(const std::string& path);
+  // as the saved run would have (bit-identical when the env supports LoadState). Returns
+  // whether the env's state was restored; false: the envs were reset with a derived seed.
+  bool LoadCheckpoint(const std::string& path);
   static TrainConfig ReadCheckpointConfig(const std::string& path);
 
   // The actor as a policy file for deployed agents (agents/core/policy_file.h), written

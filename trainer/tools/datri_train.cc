@@ -125,7 +125,9 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
   const int N = tf.run.envs;
   bool append = false;
   if (!a.resume.empty()) {
-    trainer.LoadCheckpoint(a.resume);
+    if (!trainer.LoadCheckpoint(a.resume))
+      spdlog::warn("{} holds no world state of this env (other build or config): the worlds "
+                   "start fresh episodes; the learner continues exactly", a.resume);
     append = fs::exists(curve_path);
     spdlog::info("resumed from {} at update {}, global step {}", a.resume, trainer.num_updates(),
                  trainer.global_step() / N);

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/scripted_policy.h"
@@ -261,6 +263,60 @@ TEST(VectorEnv, ThreeAndFourAgentsWork) {
     }
     EXPECT_GT(valid, 60) << c << " agents";
   }
+}
+
+// A snapshot taken mid-episode and loaded into an env that has lived another history continues
+// exactly as the original (auto-resets, frame stacks, delayed streams and their random
+// generators included); a snapshot of another shape or a cut one is refused and changes nothing.
+TEST(VectorEnv, SaveLoadStateContinuesBitIdentically) {
+  EnvConfig cfg = FullDifficulty();
+  cfg.episode_s = 3.0;
+  cfg.observation.stack_k = 4;
+  cfg.observation.stack_skip = 3;
+  VectorEnv a(cfg, 3, 2), b(cfg, 3, 1);
+  Buffers ba(a), bb(b);
+  a.Reset(5, ba.obs.data(), ba.state.data());
+  b.Reset(77, bb.obs.data(), bb.state.data());
+  Rng rng(3);
+  for (int k = 0; k < 57; ++k) {
+    RandomActions(rng, ba.actions);
+    a.Step(ba.actions.data(), ba.Out());
+    b.Step(ba.actions.data(), bb.Out());
+  }
+  std::string snapshot;
+  ASSERT_TRUE(a.SaveState(&snapshot));
+  ASSERT_TRUE(b.LoadState(snapshot));
+  int episodes = 0;
+  for (int k = 0; k < 250; ++k) {
+    RandomActions(rng, ba.actions);
+    a.Step(ba.actions.data(), ba.Out());
+    b.Step(ba.actions.data(), bb.Out());
+    ASSERT_EQ(ba.obs, bb.obs) << "step " << k;
+    ASSERT_EQ(ba.state, bb.state) << "step " << k;
+    ASSERT_EQ(ba.reward, bb.reward) << "step " << k;
+    ASSERT_EQ(ba.truncated, bb.truncated) << "step " << k;
+    for (int e = 0; e < 3; ++e) {
+      ASSERT_EQ(ba.episode[e].ended, bb.episode[e].ended);
+      episodes += ba.episode[e].ended;
+      if (ba.episode[e].ended) {
+        EXPECT_EQ(a.LastEpisode(e).rmse_m, b.LastEpisode(e).rmse_m) << "world " << e;
+      }
+    }
+  }
+  EXPECT_GE(episodes, 6);  // 3 s episodes: every world reset at least twice after the load
+
+  std::string before;
+  ASSERT_TRUE(b.SaveState(&before));
+  EXPECT_FALSE(b.LoadState(std::string_view(snapshot).substr(0, snapshot.size() - 1)));
+  VectorEnv other(cfg, 2, 1);
+  Buffers bo(other);
+  other.Reset(5, bo.obs.data(), bo.state.data());
+  std::string two_worlds;
+  ASSERT_TRUE(other.SaveState(&two_worlds));
+  EXPECT_FALSE(b.LoadState(two_worlds));
+  std::string after;
+  ASSERT_TRUE(b.SaveState(&after));
+  EXPECT_EQ(after, before);
 }
 
 // The scripted baseline localises a stationary target at full noise and delay with a valid

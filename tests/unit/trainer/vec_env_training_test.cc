@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
+
+#include <unistd.h>
 
 #include "trainer/core/env/vec_env.h"
 #include "trainer/core/trainer.h"
@@ -74,6 +77,39 @@ TEST(VecEnvTraining, TrainerDrivesTheCurriculumInVectorSteps) {
     for (int d = 0; d < kNumCurriculumDims; ++d) EXPECT_DOUBLE_EQ(venv.levels()[d], want[d]);
   }
   EXPECT_EQ(trainer.global_step(), 3LL * tc.rollout_length * 8);
+}
+
+// datri-train --resume on the vectorized env: a checkpoint taken after two updates, loaded into
+// a fresh trainer and env (reset with another seed), gives the third and fourth updates of the
+// uninterrupted run bit for bit (the worlds' state travels in the checkpoint).
+TEST(VecEnvTraining, ResumeFromACheckpointReproducesTheUninterruptedRun) {
+  EnvConfig ec;
+  ec.episode_s = 2.0;  // episodes end inside the rollouts
+  TrainConfig tc = FastTrainer();
+  tc.num_epochs = 1;
+  const std::string path = ::testing::TempDir() + "datri_vec_ckpt_" + std::to_string(::getpid());
+  VectorEnv env_a(ec, 4, 1);
+  Trainer a(tc, env_a);
+  a.RunUpdate();
+  a.RunUpdate();
+  a.SaveCheckpoint(path);
+  const UpdateStats a3 = a.RunUpdate();
+  const UpdateStats a4 = a.RunUpdate();
+
+  VectorEnv env_b(ec, 4, 2);
+  TrainConfig other_seed = tc;
+  other_seed.seed = tc.seed + 1;
+  Trainer b(other_seed, env_b);
+  b.LoadCheckpoint(path);
+  const UpdateStats b3 = b.RunUpdate();
+  const UpdateStats b4 = b.RunUpdate();
+  EXPECT_EQ(b3.mean_reward, a3.mean_reward);
+  EXPECT_EQ(b3.episodes, a3.episodes);
+  EXPECT_EQ(b4.mean_reward, a4.mean_reward);
+  EXPECT_EQ(b4.policy_loss, a4.policy_loss);
+  EXPECT_EQ(b.ActorParameters(), a.ActorParameters());
+  EXPECT_EQ(b.CriticParameters(), a.CriticParameters());
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "estimator/core/triangulation.h"
 #include "trainer/core/env/global_state.h"
 #include "trainer/core/env/spawn.h"
+#include "trainer/core/env/state_archive.h"
 
 namespace datri::trainer {
 
@@ -145,6 +146,91 @@ void VectorEnv::ScriptedActions(const agents::ScriptedConfig& config, float* act
 
 bool VectorEnv::ExpertActions(float* actions) const {
   ScriptedActions(agents::ScriptedConfig{}, actions);
+  return true;
+}
+
+namespace {
+constexpr std::uint64_t kStateMagic = 0x6461747269656e76ULL;  // "datrienv"
+constexpr std::uint32_t kStateVersion = 1;
+}  // namespace
+
+void VectorEnv::SaveWorld(const World& w, StateWriter& out) {
+  out.Put(w.seed);
+  out.Put(w.episode_index);
+  out.Put(w.rng);
+  out.Put(w.levels);
+  out.Put(w.t);
+  out.Put(w.step);
+  out.Put(w.agents);
+  out.Put(w.dynamics);
+  out.Put(w.prev_action);
+  out.Put(w.detection);
+  out.Put(w.records);
+  out.Put(w.lost_s);
+  out.Put(w.target);
+  out.PutVector(w.links);
+  out.PutVector(w.to_estimator);
+  out.Put(w.view);
+  out.Put(w.clean_view);
+  out.Put(w.estimate);
+  out.Put(w.estimator_detections);
+  for (const auto& s : w.stacks) {
+    out.Put(s.head());
+    out.PutVector(s.history());
+  }
+  out.Put(w.accumulator);
+  out.Put(w.last_episode);
+  out.Put(w.last_step);
+  out.Put(w.episode_return);
+}
+
+bool VectorEnv::LoadWorld(World& w, StateReader& in) {
+  bool ok = in.Get(w.seed) && in.Get(w.episode_index) && in.Get(w.rng) && in.Get(w.levels) &&
+            in.Get(w.t) && in.Get(w.step) && in.Get(w.agents) && in.Get(w.dynamics) &&
+            in.Get(w.prev_action) && in.Get(w.detection) && in.Get(w.records) &&
+            in.Get(w.lost_s) && in.Get(w.target) && in.GetVector(w.links) &&
+            in.GetVector(w.to_estimator) && in.Get(w.view) && in.Get(w.clean_view) &&
+            in.Get(w.estimate) && in.Get(w.estimator_detections);
+  for (auto& s : w.stacks) {
+    int head = 0;
+    std::vector<float> history(s.history().size());
+    ok = ok && in.Get(head) && in.GetVector(history) && s.Restore(head, history);
+  }
+  return ok && in.Get(w.accumulator) && in.Get(w.last_episode) && in.Get(w.last_step) &&
+         in.Get(w.episode_return);
+}
+
+bool VectorEnv::SaveState(std::string* bytes) const {
+  bytes->clear();
+  StateWriter out(bytes);
+  out.Put(kStateMagic);
+  out.Put(kStateVersion);
+  out.Put(std::array<int, 4>{num_envs_, config_.num_agents, obs_dim_, state_dim_});
+  out.Put(levels_);
+  for (const auto& w : worlds_) SaveWorld(*w, out);
+  return true;
+}
+
+bool VectorEnv::LoadState(std::string_view bytes) {
+  StateReader in(bytes);
+  std::uint64_t magic = 0;
+  std::uint32_t version = 0;
+  std::array<int, 4> shape{};
+  CurriculumLevels levels{};
+  if (!in.Get(magic) || magic != kStateMagic || !in.Get(version) || version != kStateVersion ||
+      !in.Get(shape) || shape != std::array<int, 4>{num_envs_, config_.num_agents, obs_dim_, state_dim_} ||
+      !in.Get(levels))
+    return false;
+  // Staged in copies: a snapshot that fails half-way leaves the env as it was.
+  std::vector<World> staged;
+  staged.reserve(worlds_.size());
+  for (const auto& w : worlds_) {
+    staged.push_back(*w);
+    if (!LoadWorld(staged.back(), in)) return false;
+  }
+  if (!in.done()) return false;
+  levels_ = levels;
+  for (std::size_t e = 0; e < worlds_.size(); ++e) *worlds_[e] = std::move(staged[e]);
   return true;
 }
 

@@ -21,6 +21,8 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "agents/core/observation.h"
@@ -49,6 +51,9 @@ struct StepMetrics {
   EndReason end = EndReason::kNone;     // why the episode ended at this step (kNone: it goes on)
 };
 
+class StateWriter;
+class StateReader;
+
 class VectorEnv final : public VecEnv {
  public:
   // threads <= 0: one per core. Throws ConfigError for an invalid configuration.
@@ -67,6 +72,12 @@ class VectorEnv final : public VecEnv {
   // The scripted baseline with the given gains for every (world, agent): actions [N*C*7].
   void ScriptedActions(const agents::ScriptedConfig& config, float* actions) const;
   const CurriculumLevels& levels() const { return levels_; }
+  // Every world's full state (bodies, target, streams with their random generators, frame
+  // stacks, episode accumulators) and the curriculum levels, so that a resumed training run
+  // continues bit-identically. For the same build and configuration: LoadState refuses (false,
+  // nothing changed) a snapshot of another shape.
+  bool SaveState(std::string* bytes) const override;
+  bool LoadState(std::string_view bytes) override;
 
   const EnvConfig& config() const { return config_; }
   int num_envs() const { return num_envs_; }
@@ -93,6 +104,8 @@ class VectorEnv final : public VecEnv {
   void Perceive(World& w);
   void WriteObservations(World& w, float* obs, bool reset_stack);
   void WriteState(const World& w, float* state) const;
+  static void SaveWorld(const World& w, StateWriter& out);
+  static bool LoadWorld(World& w, StateReader& in);
 
   EnvConfig config_;
   int num_envs_;
