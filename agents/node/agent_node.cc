@@ -73,6 +73,20 @@ bool AgentNode::Valid(std::uint32_t agent, std::uint32_t episode) const {
   return in_episode_ && episode == episode_.episode_id && agent < static_cast<std::uint32_t>(n_);
 }
 
+// Around an episode boundary well-formed messages arrive for the neighbouring episode: the
+// ended one's are still in flight (held by the channel for their latency), and a teammate that
+// started the next one first already publishes it. They are dropped without counting as
+// rejected; everything else that is dropped counts.
+void AgentNode::Drop(std::uint32_t episode, bool well_formed) {
+  const std::uint32_t cur = episode_.episode_id;
+  const bool boundary = episode + 1 == cur || episode == cur + 1 || (!in_episode_ && episode == cur);
+  if (well_formed && boundary) {
+    ++boundary_;
+  } else {
+    ++rejected_;
+  }
+}
+
 void AgentNode::ApplyWeights() {
   if (weights_sub_) {
     for (auto& w : weights_sub_->Take()) pending_weights_ = std::move(w);
@@ -163,7 +177,7 @@ void AgentNode::ReadTeammates() {
   for (const auto& s : raw) {
     if (s.agent_id == static_cast<std::uint32_t>(id_)) continue;
     if (!Valid(s.agent_id, s.episode_id) || !deploy::Finite(s)) {
-      if (!(s.episode_id + 1 == episode_.episode_id || (!in_episode_))) ++rejected_;
+      Drop(s.episode_id, s.agent_id < static_cast<std::uint32_t>(n_) && deploy::Finite(s));
       continue;
     }
     Mate& mt = mates_[mate_index(s.agent_id)];
@@ -178,7 +192,7 @@ void AgentNode::ReadTeammates() {
   for (const auto& d : raw_det) {
     if (d.agent_id == static_cast<std::uint32_t>(id_)) continue;
     if (!Valid(d.agent_id, d.episode_id) || !deploy::Finite(d)) {
-      if (!(d.episode_id + 1 == episode_.episode_id || (!in_episode_))) ++rejected_;
+      Drop(d.episode_id, d.agent_id < static_cast<std::uint32_t>(n_) && deploy::Finite(d));
       continue;
     }
     pend_det_[0][{d.agent_id, d.step}] = d;
@@ -192,18 +206,23 @@ void AgentNode::ReadTeammates() {
   auto take_link = [&](auto& state_sub, auto& det_sub, int path) {
     for (const auto& l : state_sub->Take()) {
       if (l.dst_id != static_cast<std::uint32_t>(id_)) continue;
-      if (l.src_id != l.state.agent_id || l.src_id == static_cast<std::uint32_t>(id_) ||
-          !Valid(l.src_id, l.state.episode_id) || !deploy::Finite(l.state)) {
-        if (!(l.state.episode_id + 1 == episode_.episode_id)) ++rejected_;
+      const bool well_formed = l.src_id == l.state.agent_id &&
+                               l.src_id != static_cast<std::uint32_t>(id_) &&
+                               l.src_id < static_cast<std::uint32_t>(n_) && deploy::Finite(l.state);
+      if (!well_formed || !Valid(l.src_id, l.state.episode_id)) {
+        Drop(l.state.episode_id, well_formed);
         continue;
       }
       pend_state_[path][{l.src_id, l.state.step}] = l.state;
     }
     for (const auto& l : det_sub->Take()) {
       if (l.dst_id != static_cast<std::uint32_t>(id_)) continue;
-      if (l.src_id != l.detection.agent_id || l.src_id == static_cast<std::uint32_t>(id_) ||
-          !Valid(l.src_id, l.detection.episode_id) || !deploy::Finite(l.detection)) {
-        if (!(l.detection.episode_id + 1 == episode_.episode_id)) ++rejected_;
+      const bool well_formed = l.src_id == l.detection.agent_id &&
+                               l.src_id != static_cast<std::uint32_t>(id_) &&
+                               l.src_id < static_cast<std::uint32_t>(n_) &&
+                               deploy::Finite(l.detection);
+      if (!well_formed || !Valid(l.src_id, l.detection.episode_id)) {
+        Drop(l.detection.episode_id, well_formed);
         continue;
       }
       pend_det_[path][{l.src_id, l.detection.step}] = l.detection;
@@ -444,15 +463,16 @@ int AgentNode::Run() {
       } else if (in_episode_ && ep.episode_id == episode_.episode_id) {
         in_episode_ = false;
         episodes_done_ = static_cast<int>(ep.episode_id) + 1;
-        spdlog::info("agent {}: episode {} ended ({} steps); rejected inputs so far {}", id_,
-                     ep.episode_id, ep.steps, rejected_);
+        spdlog::info("agent {}: episode {} ended ({} steps); rejected inputs so far {} "
+                     "(dropped at episode boundaries: {})", id_, ep.episode_id, ep.steps,
+                     rejected_, boundary_);
         if (episodes_done_ >= sc_.system.episodes) return 0;
       }
     }
     if (in_episode_) {
       for (const auto& ts : target_sub_.Take()) {
         if (ts.episode_id != episode_.episode_id || !deploy::Finite(ts) || ts.step > episode_.steps) {
-          if (ts.episode_id + 1 != episode_.episode_id) ++rejected_;
+          Drop(ts.episode_id, deploy::Finite(ts));
           continue;
         }
         StepTo(ts);

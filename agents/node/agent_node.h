@@ -82,6 +82,7 @@ class AgentNode {
                          const AgentView& view);
   void ApplyWeights();
   bool Valid(std::uint32_t agent, std::uint32_t episode) const;
+  void Drop(std::uint32_t episode, bool well_formed);
 
   const deploy::Scenario& sc_;
   const int id_;
@@ -127,6 +128,8 @@ class AgentNode {
   std::vector<float> gstate_, prev_gstate_;  // critic input s_k, s_{k-1} (online training)
   std::uint64_t state_seq_ = 0, det_seq_ = 0, tr_seq_ = 0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t boundary_ = 0;  // well-formed messages of the neighbouring episode (dropped,
+                                // not counted as rejected)
   int episodes_done_ = 0;
 };
 

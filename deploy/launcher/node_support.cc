@@ -172,9 +172,11 @@ bool AllFinite(const A& a) {
 }
 }  // namespace
 
+// zoom > 0, not >= 1: the noisy path's records (channel links) carry an estimated zoom, and at
+// the physical minimum of 1 its noise puts half of them below 1; they are valid observations.
 bool Finite(const bus::AgentState& m) {
   return AllFinite(m.p_W) && AllFinite(m.v_W) && AllFinite(m.q_WB) && AllFinite(m.omega_B) &&
-         std::isfinite(m.pan) && std::isfinite(m.tilt) && std::isfinite(m.zoom) && m.zoom >= 1.0 - 1e-9;
+         std::isfinite(m.pan) && std::isfinite(m.tilt) && std::isfinite(m.zoom) && m.zoom > 0.0;
 }
 bool Finite(const bus::Detection& m) {
   return AllFinite(m.p_WC) && AllFinite(m.R_WC) && std::isfinite(m.u) && std::isfinite(m.v) &&

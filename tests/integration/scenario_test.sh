@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Multi-process integration tests through datri-launch.
 #   scenario_test.sh <launcher> <scenario> <mode> <domain> [extra --set ...]
-# mode: smoke   exit 0, every episode scored, visibility > 0 in some episode
+# mode: smoke   exit 0, every episode scored, visibility > 0 in some episode, no agent rejected
+#               an input
 #       channel smoke + delivered latency and drop rate against the configured channel
 #       kill    kill agent 1 mid-run: the launcher must exit non-zero and name agent_1
 set -uo pipefail
@@ -35,6 +36,11 @@ fi
 rc=$?
 tail -4 "$out/log"
 [[ $rc -eq 0 ]] || { echo "FAIL: launcher exit $rc"; cat "$out/log"; exit 1; }
+# Nothing a clean run exchanges is malformed: every agent ends every episode with no rejected
+# input (messages of a neighbouring episode at the boundaries are dropped, not rejected).
+ends=$(grep -c "rejected inputs so far" "$out/log")
+[[ $ends -gt 0 ]] || { echo "FAIL: no agent reported its episode end"; exit 1; }
+if grep "rejected inputs so far [1-9]" "$out/log"; then echo "FAIL: agents rejected inputs"; exit 1; fi
 python3 - "$out" "$mode" <<'PY'
 import json, math, sys
 out, mode = sys.argv[1], sys.argv[2]

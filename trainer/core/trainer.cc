@@ -552,7 +552,7 @@ struct Trainer::Impl {
           actor_opt->step();
           pl += bc.item<double>();
           ent += entropy.item<double>();
-          vl += CriticStep(state, ret, val_old, idx, mask);
+          vl += TimedCriticStep(state, ret, val_old, idx, mask, st);
           ++count;
           continue;
         }
@@ -581,7 +581,7 @@ struct Trainer::Impl {
         torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
         actor_opt->step();
 
-        const double value_loss = CriticStep(state, ret, val_old, idx, mask);
+        const double value_loss = TimedCriticStep(state, ret, val_old, idx, mask, st);
 
         pl += s.loss.item<double>();
         vl += value_loss;
@@ -606,6 +606,15 @@ struct Trainer::Impl {
     const torch::Tensor past = ((target >= 1.0f - 1e-6f) & (e > 0)) | ((target <= -1.0f + 1e-6f) & (e < 0));
     e = torch::where(past, torch::zeros_like(e), e);
     return e.pow(2).sum(-1);
+  }
+
+  double TimedCriticStep(const torch::Tensor& state, const torch::Tensor& ret,
+                         const torch::Tensor& val_old, const torch::Tensor& idx,
+                         const torch::Tensor& mask, UpdateStats& st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double loss = CriticStep(state, ret, val_old, idx, mask);
+    st.critic_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return loss;
   }
 
   // One optimiser step of the critic on the chunks idx (normalised units); returns its loss.

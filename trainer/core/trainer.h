@@ -78,6 +78,8 @@ struct UpdateStats {
   double fps = 0.0;               // env steps per second (rollout + optimisation)
   double seconds = 0.0;           // wall time of the update
   double rollout_seconds = 0.0;   // of which collecting the rollout (env + actor + critic)
+  double critic_seconds = 0.0;    // of which the critic's optimisation steps (the rest of the
+                                  // optimisation is the actor's BPTT, loss and Adam step)
 };
 
 class Trainer {

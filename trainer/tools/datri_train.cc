@@ -77,26 +77,29 @@ double MeanLevel(const CurriculumLevels& l) {
 // Throughput benchmark: `updates` timed updates (after one warm-up update) per number of worlds.
 int Benchmark(const TrainFile& tf, const Args& a) {
   std::printf("| worlds | env threads | torch threads | rollout x T | world steps/s | env step %% | "
-              "actor+critic fwd %% | PPO update %% | s/update |\n|---|---|---|---|---|---|---|---|---|\n");
+              "actor+critic fwd %% | PPO update %% | of which actor %% | of which critic %% | "
+              "s/update |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int n : a.bench_envs) {
     VectorEnv venv(tf.env, n, tf.run.env_threads);
     TimedEnv env(venv);
     Trainer trainer(tf.trainer, env);
     trainer.RunUpdate();  // warm-up (allocations, first-touch)
     env.TakeStepSeconds();
-    double total = 0, rollout = 0, step = 0;
+    double total = 0, rollout = 0, step = 0, critic = 0;
     std::int64_t steps = 0;
     for (int u = 0; u < a.bench_updates; ++u) {
       const UpdateStats s = trainer.RunUpdate();
       total += s.seconds;
       rollout += s.rollout_seconds;
+      critic += s.critic_seconds;
       step += env.TakeStepSeconds();
       steps += static_cast<std::int64_t>(tf.trainer.rollout_length) * n;
     }
-    std::printf("| %d | %d | %d | %d | %.0f | %.1f | %.1f | %.1f | %.2f |\n", n, venv.threads(),
-                tf.trainer.num_threads, tf.trainer.rollout_length, steps / total,
+    std::printf("| %d | %d | %d | %d | %.0f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f |\n", n,
+                venv.threads(), tf.trainer.num_threads, tf.trainer.rollout_length, steps / total,
                 100 * step / total, 100 * (rollout - step) / total,
-                100 * (total - rollout) / total, total / a.bench_updates);
+                100 * (total - rollout) / total, 100 * (total - rollout - critic) / total,
+                100 * critic / total, total / a.bench_updates);
     std::fflush(stdout);
   }
   return 0;
