@@ -8,13 +8,15 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"
 build=${DATRI_BUILD_DIR:-$root/build}
-policy=scripted
+policy=(--set system.policy=scripted)
 if [[ -f $root/trainer/policies/noisy.policy ]]; then
-  policy=$root/trainer/policies/noisy.policy
+  # The shipped policy, fine-tuned online with the settings for a trained policy.
+  policy=(--set "system.policy=$root/trainer/policies/noisy.policy"
+          --set "system.trainer_config=$root/trainer/configs/online_finetune.yaml")
 fi
 out=${DATRI_OUT:-$root/datri-out/default}
 "$build/deploy/launcher/datri-launch" "$root/deploy/scenarios/default.yaml" \
-  --set "system.policy=$policy" --set "system.output=$out" "$@"
+  "${policy[@]}" --set "system.output=$out" "$@"
 echo
 cat "$out/report/report.md"
 echo

@@ -3,7 +3,8 @@
 #   collect.sh BUILD_DIR SOURCE_DIR PREFIX
 # PREFIX/bin                  every datri-* executable found in BUILD_DIR
 # PREFIX/share/deploy/...     scenarios and DDS profiles (the repo layout, so that relative
-# PREFIX/share/trainer/...    policy paths in scenario files resolve as in the repository)
+# PREFIX/share/trainer/...    policy and trainer-config paths in scenario files resolve as in
+#                             the repository)
 # PREFIX/runtime-packages.txt the Debian packages owning the shared libraries the binaries load
 set -euo pipefail
 build=$1 src=$2 prefix=$3
@@ -23,6 +24,8 @@ done
 for f in "$src"/deploy/*.xml; do [[ -e $f ]] && cp "$f" "$prefix/share/deploy/"; done
 mkdir -p "$prefix/share/trainer/policies"
 [[ -d $src/trainer/policies ]] && cp -r "$src/trainer/policies/." "$prefix/share/trainer/policies/"
+# Trainer configs (system.trainer_config of the training scenarios).
+[[ -d $src/trainer/configs ]] && cp -r "$src/trainer/configs" "$prefix/share/trainer/"
 
 # Owner package of every library ldd resolves. usrmerge: a library may be registered under
 # /lib or /usr/lib, and alternatives (libblas.so.3) are symlinks: try the path, its real path and

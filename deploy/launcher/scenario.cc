@@ -16,6 +16,13 @@ std::string Scenario::PolicyPath() const {
   return (std::filesystem::path(file).parent_path() / p).string();
 }
 
+std::string Scenario::TrainerConfigPath() const {
+  if (system.trainer_config.empty()) return "";
+  std::filesystem::path p(system.trainer_config);
+  if (p.is_absolute() || file.empty() || std::filesystem::exists(p)) return p.string();
+  return (std::filesystem::path(file).parent_path() / p).string();
+}
+
 std::string Scenario::DdsFor(const std::string& process) const {
   auto it = system.dds_override.find(process);
   return it != system.dds_override.end() ? it->second : system.dds;
@@ -57,7 +64,7 @@ SystemConfig LoadSystemConfig(const YAML::Node& node, std::string_view path) {
   if (!node) return s;
   RejectUnknownKeys(node, path,
                     {"network", "dds", "dds_override", "domain_id", "policy", "episodes",
-                     "episode_s", "time_scale", "online_training", "output", "estimator_id",
+                     "episode_s", "time_scale", "online_training", "trainer_config", "output", "estimator_id",
                      "deterministic", "seed", "curriculum_level", "settle_s"});
   std::string network = "emulated";
   ReadField(node, "network", path, network);
@@ -80,6 +87,7 @@ SystemConfig LoadSystemConfig(const YAML::Node& node, std::string_view path) {
   ReadField(node, "episode_s", path, s.episode_s);
   ReadField(node, "time_scale", path, s.time_scale);
   ReadField(node, "online_training", path, s.online_training);
+  ReadField(node, "trainer_config", path, s.trainer_config);
   ReadField(node, "output", path, s.output);
   ReadField(node, "estimator_id", path, s.estimator_id);
   ReadField(node, "deterministic", path, s.deterministic);

@@ -49,6 +49,8 @@ struct SystemConfig {
   double episode_s = -1.0;  // < 0: keep env.episode_s
   double time_scale = 1.0;
   bool online_training = false;
+  std::string trainer_config;  // datri-trainer's TrainConfig YAML ("" = defaults); relative
+                               // paths as for policy
   std::string output = "datri-out";
   int estimator_id = 100;
   bool deterministic = true;
@@ -63,6 +65,7 @@ struct Scenario {
   SystemConfig system;
   // Policy path resolved against the scenario file's folder ("scripted" kept as is).
   std::string PolicyPath() const;
+  std::string TrainerConfigPath() const;  // "" when system.trainer_config is empty
   bool Scripted() const { return system.policy == "scripted"; }
   // DDS vendor of a process (override, else system.dds).
   std::string DdsFor(const std::string& process) const;

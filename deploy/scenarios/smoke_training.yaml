@@ -11,6 +11,7 @@ system:
   domain_id: 43
   policy: trainer/policies/noisy.policy
   online_training: true
+  trainer_config: trainer/configs/online_finetune.yaml
   episodes: 3
   time_scale: 2.0
   output: datri-out/smoke_training

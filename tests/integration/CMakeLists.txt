@@ -56,6 +56,13 @@ if(TARGET datri-trainer)
     set_tests_properties(integration_online_training PROPERTIES LABELS integration TIMEOUT 120
                          ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
+  if(DATRI_WITH_FASTDDS AND EXISTS ${PROJECT_SOURCE_DIR}/trainer/policies/noisy.policy)
+    # Fine-tuning the shipped policy: critic warm-up, then actor updates. DDS domain 150.
+    add_test(NAME integration_finetune COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/finetune_test.sh
+             ${_launch} ${_sc}/smoke_training.yaml 150)
+    set_tests_properties(integration_finetune PROPERTIES LABELS integration TIMEOUT 120
+                         ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
   if(DATRI_WITH_CYCLONEDDS)
     add_test(NAME integration_online_training_cyclonedds COMMAND ${_ot} ${_launch}
              $<TARGET_FILE:datri-trainer> ${_sc}/smoke_cyclonedds.yaml 149)

@@ -56,6 +56,7 @@ void VisitFields(TrainConfig& c, F&& f) {
   f("imitation_updates", c.imitation_updates);
   f("imitation_epochs", c.imitation_epochs);
   f("imitation_expert_mix", c.imitation_expert_mix);
+  f("critic_warmup_updates", c.critic_warmup_updates);
   f("value_normalization", c.value_normalization);
   f("normalize_observations", c.normalize_observations);
   f("normalize_states", c.normalize_states);
@@ -101,6 +102,7 @@ void Validate(const TrainConfig& c, std::string_view path) {
   CheckRange(F("imitation_updates"), c.imitation_updates, 0, 1e9);
   CheckRange(F("imitation_epochs"), c.imitation_epochs, 1, 1000);
   CheckRange(F("imitation_expert_mix"), c.imitation_expert_mix, 0.0, 1.0);
+  CheckRange(F("critic_warmup_updates"), c.critic_warmup_updates, 0, 1e9);
 }
 
 TrainConfig LoadTrainConfig(const YAML::Node& node, std::string_view path) {

@@ -61,6 +61,13 @@ struct TrainConfig {
   int imitation_epochs = 4;         // passes per imitation update [1, 1000]
   double imitation_expert_mix = 1.0;  // initial expert probability [0, 1]
 
+  // --- critic warm-up ---
+  // The first critic_warmup_updates updates of a trainer process optimise only the critic (the
+  // actor and its version's behaviour stay as they are). For starting from a policy trained
+  // elsewhere, whose critic and return statistics are not carried over: PPO's first actor steps
+  // then use advantages of a fitted value function instead of a fresh one's.
+  int critic_warmup_updates = 0;    // [0, 1e9]
+
   // --- normalisation ---
   bool value_normalization = true;  // running mean/std of returns; critic predicts normalised
   bool normalize_observations = true;  // running mean/std of actor observations

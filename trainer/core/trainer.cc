@@ -539,6 +539,13 @@ struct Trainer::Impl {
       for (int m = 0; m < M; ++m) {
         const int64_t lo = chunks * m / M, hi = chunks * (m + 1) / M;
         const torch::Tensor idx = perm.slice(0, lo, hi).to(device);
+        if (st.critic_only) {
+          const torch::Tensor mask = masked ? mask_all.index_select(1, idx) : torch::Tensor();
+          ent += (0.5 + 0.5 * kLog2Pi + actor->log_std).sum().item<double>();
+          vl += TimedCriticStep(state, ret, val_old, idx, mask, st);
+          ++count;
+          continue;
+        }
         const torch::Tensor mean =
             actor->Sequence(obs.index_select(1, idx), start.index_select(1, idx),
                             h0.index_select(0, idx));
@@ -650,11 +657,13 @@ struct Trainer::Impl {
         st.imitation ? cfg.imitation_expert_mix *
                            (1.0 - static_cast<double>(updates) / cfg.imitation_updates)
                      : -1.0;
+    st.critic_only = InCriticWarmup();
     Collect(st, expert_prob);
     const auto t1 = std::chrono::steady_clock::now();
     st.rollout_seconds = std::chrono::duration<double>(t1 - t0).count();
     Optimize(st, st.imitation);
     ++updates;
+    ++process_updates;
     st.update = updates;
     st.global_step = global_step;
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -863,10 +872,12 @@ struct Trainer::Impl {
     {
       // OptimizeBatch needs gradients.
       at::AutoGradMode grad(true);
+      st.critic_only = InCriticWarmup();
       OptimizeBatch(b, std::min(cfg.num_minibatches, Cn), st);
     }
     global_step += total / std::max(1, spec.num_agents);
     ++updates;
+    ++process_updates;
     st.update = updates;
     st.global_step = global_step;
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -1105,6 +1116,8 @@ struct Trainer::Impl {
   at::Generator gen;
   RunningMeanStd obs_rms, state_rms, ret_rms;
   std::int64_t global_step = 0, updates = 0;
+  std::int64_t process_updates = 0;  // updates since this trainer was made (not checkpointed)
+  bool InCriticWarmup() const { return process_updates < cfg.critic_warmup_updates; }
   // Carry-over between rollouts.
   std::vector<float> cur_obs, cur_state, cur_h, cur_start;
   // Env output scratch.

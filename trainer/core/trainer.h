@@ -55,6 +55,7 @@ struct SequenceTargets {
 struct UpdateStats {
   std::int64_t update = 0;        // updates done, including this one
   std::int64_t global_step = 0;   // env steps so far (vector steps x num_envs)
+  bool critic_only = false;       // a critic warm-up update (the actor did not change)
   bool imitation = false;         // an imitation warm-start update (policy_loss = the actor's
                                   // squared error to the expert's actions; no KL, no clipping)
   double mean_reward = 0.0;       // mean per-agent reward over the rollout

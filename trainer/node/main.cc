@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
   app.add_option("--grace", o.grace_s, "wall seconds to wait for late transitions after an "
                                        "episode end")
       ->check(CLI::PositiveNumber);
+  app.add_option("--critic-warmup", o.critic_warmup,
+                 "critic-only updates at the start (-1: 2 when starting from a trained policy, "
+                 "whose critic the policy file does not carry; else trainer.critic_warmup_updates)")
+      ->check(CLI::Range(-1, 1000000));
   app.add_option("--export-init", export_init,
                  "write the initial policy file (for system.policy) and exit");
   return datri::deploy::RunNode(argc, argv, app, args, [&] {

@@ -28,6 +28,11 @@ constexpr std::uint32_t kTrainerNodeId = 200;
 bool AllFinite(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
 }
+// Two episodes of critic-only updates: in the smoke_training run from the shipped policy the
+// first actor update otherwise had KL 0.066 and value loss 13.9 (fresh critic and return
+// statistics).
+constexpr int kWarmupFromTrainedPolicy = 2;
+
 }  // namespace
 
 TrainerNode::TrainerNode(const deploy::Scenario& scenario, const TrainerNodeOptions& options)
@@ -41,9 +46,14 @@ TrainerNode::TrainerNode(const deploy::Scenario& scenario, const TrainerNodeOpti
   if (opt_.output.empty()) opt_.output = (fs::path(sc_.system.output) / "trainer").string();
 
   TrainConfig cfg;
-  if (!opt_.config.empty()) {
-    const YAML::Node root = YAML::LoadFile(opt_.config);
+  const std::string config_path = !opt_.config.empty() ? opt_.config : sc_.TrainerConfigPath();
+  if (!config_path.empty()) {
+    if (!fs::exists(config_path))
+      throw ConfigError(opt_.config.empty() ? "system.trainer_config" : "--config",
+                        "no such file: " + config_path);
+    const YAML::Node root = YAML::LoadFile(config_path);
     cfg = root["trainer"] ? LoadTrainConfig(root["trainer"]) : LoadTrainConfig(root);
+    spdlog::info("trainer config from {}", config_path);
   }
   const std::string init = !opt_.init.empty() ? opt_.init : (sc_.Scripted() ? "" : sc_.PolicyPath());
   agents::PolicyFile file;
@@ -54,10 +64,16 @@ TrainerNode::TrainerNode(const deploy::Scenario& scenario, const TrainerNodeOpti
                         "policy observation size " + std::to_string(file.obs_dim) +
                             " does not match the scenario's " + std::to_string(obs_dim_));
     cfg = ConfigForPolicy(cfg, file);
+    if (opt_.critic_warmup < 0 && file.policy_version > 0 && !opt_.from_scratch)
+      cfg.critic_warmup_updates = kWarmupFromTrainedPolicy;
   } else if (sc_.Scripted()) {
     spdlog::warn("the scenario's agents are scripted: they ignore PolicyWeights and their "
                  "transitions are off-policy (use --export-init and system.policy)");
   }
+  if (opt_.critic_warmup >= 0) cfg.critic_warmup_updates = opt_.critic_warmup;
+  if (cfg.critic_warmup_updates > 0)
+    spdlog::info("the first {} updates fit only the critic (the policy file carries no critic)",
+                 cfg.critic_warmup_updates);
   EnvSpec spec;
   spec.num_envs = 1;
   spec.num_agents = n_;
@@ -186,6 +202,7 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
                       {"entropy", st.entropy},
                       {"approx_kl", st.approx_kl},
                       {"clip_fraction", st.clip_fraction},
+                      {"critic_only", st.critic_only},
                       {"sequence_max_abs_log_ratio", st.sequence_max_abs_log_ratio},
                       {"initial_max_abs_log_ratio", st.initial_max_abs_log_ratio},
                       {"rejected", rejected_},

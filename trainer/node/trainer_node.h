@@ -40,6 +40,10 @@ struct TrainerNodeOptions {
   int batch_episodes = 1;      // episodes per update [1, 10000]
   int max_lag = 1;             // accepted behaviour-policy lag in versions [0, 1e9]
   double grace_s = 1.0;        // wall seconds to wait for late transitions after an episode end
+  // Critic-only updates at the start (trainer.critic_warmup_updates); -1 = automatic: 2 when
+  // starting from a trained policy (version > 0, not from_scratch), whose critic is not in the
+  // policy file, else the config's value.
+  int critic_warmup = -1;
 };
 
 class TrainerNode {

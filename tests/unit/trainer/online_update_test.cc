@@ -136,6 +136,32 @@ TEST(OnlineUpdate, UpdateChangesBothNetworksWithFiniteLosses) {
   EXPECT_THROW(trainer.UpdateFromSequences({bad}), std::invalid_argument);
 }
 
+// critic_warmup_updates: the first updates of the process fit only the critic (the actor and
+// its log-std are bit-identical, the critic moves, the value loss falls on the same batch); the
+// update after the warm-up moves the actor.
+TEST(OnlineUpdate, CriticWarmupLeavesTheActorAlone) {
+  TrainConfig c = SmallConfig();
+  c.critic_warmup_updates = 2;
+  Trainer trainer(c, SmallSpec());
+  auto policy = agents::Policy::FromFile(trainer.MakePolicyFile(), "test");
+  Rng rng(5);
+  std::vector<AgentSequence> seqs;
+  for (int len : {12, 9}) seqs.push_back(Rollout(*policy, len, rng));
+  const std::vector<float> a0 = trainer.ActorParameters(), c0 = trainer.CriticParameters();
+  const UpdateStats s1 = trainer.UpdateFromSequences(seqs);
+  const UpdateStats s2 = trainer.UpdateFromSequences(seqs);
+  EXPECT_TRUE(s1.critic_only && s2.critic_only);
+  EXPECT_EQ(trainer.ActorParameters(), a0);
+  EXPECT_NE(trainer.CriticParameters(), c0);
+  EXPECT_LT(s2.value_loss, s1.value_loss);
+  EXPECT_EQ(s1.approx_kl, 0.0);
+  EXPECT_NEAR(s1.entropy, 7 * (0.5 + 0.5 * std::log(2.0 * std::numbers::pi) + c.init_log_std), 1e-5);
+  EXPECT_EQ(trainer.num_updates(), 2);  // versions still count
+  const UpdateStats s3 = trainer.UpdateFromSequences(seqs);
+  EXPECT_FALSE(s3.critic_only);
+  EXPECT_NE(trainer.ActorParameters(), a0);
+}
+
 // GAE of 3-step sequences against a hand computation with the critic values the update used.
 TEST(OnlineUpdate, TruncationBootstrapsTerminationDoesNot) {
   TrainConfig c = SmallConfig();
