@@ -9,18 +9,18 @@
 
 namespace datri::deploy {
 
-std::string Scenario::PolicyPath() const {
-  if (Scripted()) return system.policy;
-  std::filesystem::path p(system.policy);
+std::string Scenario::FilePath(const std::string& path) const {
+  std::filesystem::path p(path);
   if (p.is_absolute() || file.empty() || std::filesystem::exists(p)) return p.string();
   return (std::filesystem::path(file).parent_path() / p).string();
 }
 
+std::string Scenario::PolicyPath() const {
+  return Scripted() ? system.policy : FilePath(system.policy);
+}
+
 std::string Scenario::TrainerConfigPath() const {
-  if (system.trainer_config.empty()) return "";
-  std::filesystem::path p(system.trainer_config);
-  if (p.is_absolute() || file.empty() || std::filesystem::exists(p)) return p.string();
-  return (std::filesystem::path(file).parent_path() / p).string();
+  return system.trainer_config.empty() ? "" : FilePath(system.trainer_config);
 }
 
 std::string Scenario::DdsFor(const std::string& process) const {

@@ -66,6 +66,9 @@ struct Scenario {
   // Policy path resolved against the scenario file's folder ("scripted" kept as is).
   std::string PolicyPath() const;
   std::string TrainerConfigPath() const;  // "" when system.trainer_config is empty
+  // A path from the scenario file: as given when absolute or existing from the working
+  // directory, else relative to the scenario file's folder.
+  std::string FilePath(const std::string& path) const;
   bool Scripted() const { return system.policy == "scripted"; }
   // DDS vendor of a process (override, else system.dds).
   std::string DdsFor(const std::string& process) const;
