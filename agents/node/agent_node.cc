@@ -203,12 +203,15 @@ void AgentNode::ReadTeammates() {
       if (d.agent_id != static_cast<std::uint32_t>(id_) && Valid(d.agent_id, d.episode_id) &&
           deploy::Finite(d))
         TakeTruthDetection(d);
+  // A link message is well formed when it names a teammate as source and carries its record.
+  auto link_well_formed = [&](std::uint32_t src, const auto& msg) {
+    return src == msg.agent_id && src != static_cast<std::uint32_t>(id_) &&
+           src < static_cast<std::uint32_t>(n_) && deploy::Finite(msg);
+  };
   auto take_link = [&](auto& state_sub, auto& det_sub, int path) {
     for (const auto& l : state_sub->Take()) {
       if (l.dst_id != static_cast<std::uint32_t>(id_)) continue;
-      const bool well_formed = l.src_id == l.state.agent_id &&
-                               l.src_id != static_cast<std::uint32_t>(id_) &&
-                               l.src_id < static_cast<std::uint32_t>(n_) && deploy::Finite(l.state);
+      const bool well_formed = link_well_formed(l.src_id, l.state);
       if (!well_formed || !Valid(l.src_id, l.state.episode_id)) {
         Drop(l.state.episode_id, well_formed);
         continue;
@@ -217,10 +220,7 @@ void AgentNode::ReadTeammates() {
     }
     for (const auto& l : det_sub->Take()) {
       if (l.dst_id != static_cast<std::uint32_t>(id_)) continue;
-      const bool well_formed = l.src_id == l.detection.agent_id &&
-                               l.src_id != static_cast<std::uint32_t>(id_) &&
-                               l.src_id < static_cast<std::uint32_t>(n_) &&
-                               deploy::Finite(l.detection);
+      const bool well_formed = link_well_formed(l.src_id, l.detection);
       if (!well_formed || !Valid(l.src_id, l.detection.episode_id)) {
         Drop(l.detection.episode_id, well_formed);
         continue;

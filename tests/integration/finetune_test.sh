@@ -36,8 +36,9 @@ for u in ups[:2]:
     assert u["approx_kl"] == 0.0, u
 # The actor did not move in the warm-up: wherever the behaviour version is the trainer's
 # version before the update, or a warm-up version, the log-probabilities match.
+warmup_versions = {v0, v0 + 1, v0 + 2}
 for u in ups[:3]:
-    if u["behaviour_versions"] and max(u["behaviour_versions"]) <= v0 + 2 and u["behaviour_versions"][0] >= v0:
+    if u["behaviour_versions"] and set(u["behaviour_versions"]) <= warmup_versions:
         assert u["sequence_max_abs_log_ratio"] < 1e-3, u
 print("updates:", [(u["version"], u["critic_only"], u["behaviour_versions"], round(u["approx_kl"], 5),
                     round(u["value_loss"], 3)) for u in ups])
