@@ -5,6 +5,7 @@
 #
 #   trainer/tools/train_all.sh [--steps N | --wall S] [--envs N] [--episodes E] [--out DIR]
 #                              [--bin DIR] [--fit F] [--threads T] [--conditions "a b ..."]
+#                              [--configs DIR]
 #
 #   --steps N      budget per condition in global steps (default 2000); the curriculum is
 #                  compressed to end at F x N (--fit, default 0.8)
@@ -13,6 +14,8 @@
 #   --episodes E   evaluation episodes per row, at full curriculum difficulty (default 1000)
 #   --bin DIR      directory holding datri-train and datri-eval (default: build/trainer/tools)
 #   --out DIR      output directory (default runs/table2): <out>/<condition>/..., table2.md/.json
+#   --configs DIR  directory of the <condition>.yaml files (default trainer/configs), e.g. variants
+#                  with another env: section; the scripted baseline runs on DIR/noisy.yaml's env
 set -euo pipefail
 export OPENBLAS_NUM_THREADS=1
 
@@ -20,6 +23,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
 steps=2000 wall="" envs=1024 episodes=1000 out=runs/table2 bin="$repo/build/trainer/tools"
 fit=0.8 threads=0 conditions="noisy clean no_aoi angular_only mlp_stacked"
+configs="$repo/trainer/configs"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --steps) steps="$2"; wall=""; shift 2 ;;
@@ -31,7 +35,8 @@ while [[ $# -gt 0 ]]; do
     --fit) fit="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --conditions) conditions="$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    --configs) configs="$2"; shift 2 ;;
+    -h|--help) awk 'NR > 1 && /^#/ { print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "train_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -45,7 +50,7 @@ if [[ -n "$wall" ]]; then budget=(--wall "$wall" --steps 0); else
 
 rows=()
 for c in $conditions; do
-  cfg="$repo/trainer/configs/$c.yaml"
+  cfg="$configs/$c.yaml"
   [[ -f "$cfg" ]] || { echo "train_all.sh: no config $cfg" >&2; exit 2; }
   mkdir -p "$out/$c"
   echo "=== $c: training (${budget[*]}, $envs worlds)"
@@ -59,7 +64,7 @@ for c in $conditions; do
   rows+=("$out/$c/eval.json")
 done
 echo "=== scripted baseline"
-"$bin/datri-eval" --config "$repo/trainer/configs/noisy.yaml" --policy scripted --name scripted \
+"$bin/datri-eval" --config "$configs/noisy.yaml" --policy scripted --name scripted \
   --episodes "$episodes" --threads "$threads" --quiet --json "$out/scripted.json" > /dev/null
 rows+=("$out/scripted.json")
 "$bin/datri-eval" --table "${rows[@]}" --markdown "$out/table2.md" --json "$out/table2.json"
