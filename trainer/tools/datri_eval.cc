@@ -8,7 +8,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <string>
+#include <vector>
 
+#include "agents/core/base/yaml_override.h"
 #include "trainer/core/env/env_config.h"
 #include "trainer/core/env/evaluate.h"
 #include "trainer/core/env/vec_env.h"
@@ -20,6 +23,7 @@ using namespace datri::trainer;
 
 struct Args {
   std::string config;
+  std::vector<std::string> overrides;  // --set KEY=VALUE on the env config
   std::string policy = "scripted";
   std::string name;
   int episodes = 200;
@@ -83,7 +87,8 @@ int WriteComparison(const Args& a) {
     const std::string method = j["method"].get<std::string>();
     auto mean = [&](const char* k) { return j[k]["mean"].get<double>(); };
     md += "| " + method + " | " + std::to_string(j["N"].get<int>()) + " | " +
-          F("%.3f", mean("rmse_m")) + " ± " + F("%.3f", j["rmse_m"]["std"].get<double>()) +
+          RmseCell(mean("rmse_m"), j["rmse_m"]["std"].get<double>(),
+                   j["rmse_m"].value("n", 1)) +
           " | " + F("%.1f", mean("tri_valid_pct")) + " | " + F("%.1f", mean("visibility_pct")) +
           " | " + F("%.1f", mean("convergence_steps")) + " | " +
           F("%.3f", mean("collisions_pct")) + " | " + F("%.1f", mean("track_loss")) + " |\n";
@@ -168,6 +173,22 @@ void WriteSweep(const EnvConfig& base, const Args& a, bool tty) {
   std::printf("wrote %s\n", a.sweep_csv.c_str());
 }
 
+// The env config: an EnvConfig file, or a datri-train run file (its env: section), with the
+// --set overrides applied to it. Their keys name EnvConfig fields, with or without the "env."
+// of a run file, so the same --set serves datri-train and datri-eval.
+EnvConfig LoadEvalEnv(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node root = file.empty() ? YAML::Node() : datri::ReadYamlFile(file);
+  const bool run_file =
+      root.IsMap() && root["env"] && (root["trainer"] || root["run"] || root.size() == 1);
+  YAML::Node env = run_file ? root["env"] : root;
+  for (const std::string& o : overrides) {
+    datri::YamlAssignment s = datri::ParseYamlAssignment(o);
+    if (s.keys.size() > 1 && s.keys.front() == "env") s.keys.erase(s.keys.begin());
+    datri::ApplyYamlAssignment(env, s);
+  }
+  return LoadEnvConfig(env, run_file ? "env" : "");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -177,6 +198,10 @@ int main(int argc, char** argv) {
   app.add_option("--config", a.config, "environment YAML (EnvConfig, or a datri-train run file whose env: "
                              "section is used; default: built-in defaults)")
       ->check(CLI::ExistingFile);
+  app.add_option("--set", a.overrides,
+                 "override one env field, KEY=VALUE with a dotted key (an optional leading env. "
+                 "is dropped), e.g. --set spawn.max_pointing_error_deg=90; repeatable, the value "
+                 "is YAML");
   app.add_option("--policy", a.policy, "'scripted' or a policy file")->capture_default_str();
   app.add_option("--name", a.name, "method name in the table (default: the policy)");
   app.add_option("--episodes,-e", a.episodes, "episodes to evaluate")
@@ -211,14 +236,7 @@ int main(int argc, char** argv) {
   try {
     if (!a.table.empty()) return WriteComparison(a);
     EnvConfig cfg;
-    if (!a.config.empty()) {
-      // An EnvConfig file, or a datri-train run file (its env: section is used).
-      const YAML::Node root = YAML::LoadFile(a.config);
-      if (root.IsMap() && root["env"] && (root["trainer"] || root["run"] || root.size() == 1))
-        cfg = LoadEnvConfig(root["env"], "env");
-      else
-        cfg = LoadEnvConfigFile(a.config);
-    }
+    if (!a.config.empty() || !a.overrides.empty()) cfg = LoadEvalEnv(a.config, a.overrides);
     cfg.curriculum.pinned_level = a.level;
     Validate(cfg);
     const bool tty = isatty(fileno(stderr));

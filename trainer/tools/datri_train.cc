@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "agents/core/base/config_error.h"
+#include "agents/core/base/yaml_override.h"
 #include "trainer/core/env/vec_env.h"
 #include "trainer/core/trainer.h"
 #include "trainer/tools/train_run.h"
@@ -34,6 +35,7 @@ struct Args {
   std::string config;
   std::string out = "runs/train";
   std::string resume;
+  std::vector<std::string> overrides;  // --set KEY=VALUE
   int envs = -1;
   int threads = -1;
   int torch_threads = -1;
@@ -72,6 +74,17 @@ double MeanLevel(const CurriculumLevels& l) {
   double s = 0;
   for (double v : l) s += v;
   return s / kNumCurriculumDims;
+}
+
+// The run file as trained, for train.yaml: with --set overrides the merged YAML (comments are
+// lost, so the header records where it came from), else the file's own text.
+std::string RunFileText(const std::string& config, const std::vector<std::string>& overrides,
+                        const YAML::Node& merged) {
+  std::string text = "# " + (config.empty() ? std::string("(defaults)") : config);
+  for (const std::string& o : overrides) text += " --set " + o;
+  YAML::Emitter em;
+  em << merged;
+  return text + "\n" + em.c_str() + "\n";
 }
 
 // Throughput benchmark: `updates` timed updates (after one warm-up update) per number of worlds.
@@ -258,6 +271,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--out,-o", a.out, "run directory (checkpoint.pt, curves.csv, policy.datri, "
                                     "env.yaml, train.yaml)")->capture_default_str();
+  app.add_option("--set", a.overrides,
+                 "override one field of the run file, KEY=VALUE with a dotted key, e.g. "
+                 "--set env.spawn.max_pointing_error_deg=90 (repeatable; the value is YAML; "
+                 "train.yaml in the run directory records the result)");
   app.add_option("--resume", a.resume, "continue from this checkpoint (same config)")
       ->check(CLI::ExistingFile);
   app.add_option("--envs", a.envs, "parallel worlds (default: run.envs, 1024)")
@@ -297,7 +314,12 @@ int main(int argc, char** argv) {
       std::stringstream ss;
       ss << f.rdbuf();
       text = ss.str();
-      tf = LoadTrainFileFromPath(a.config);
+    }
+    if (!a.config.empty() || !a.overrides.empty()) {
+      YAML::Node root = a.config.empty() ? YAML::Node() : datri::ReadYamlFile(a.config);
+      datri::ApplyYamlOverrides(root, a.overrides);
+      tf = LoadTrainFile(root);
+      if (!a.overrides.empty()) text = RunFileText(a.config, a.overrides, root);
     }
     if (a.envs > 0) tf.run.envs = a.envs;
     if (a.threads >= 0) tf.run.env_threads = a.threads;

@@ -29,13 +29,18 @@ nlohmann::json SummaryJson(const estimator::MetricSummary& s) {
 }
 }  // namespace
 
+std::string RmseCell(double mean_m, double std_m, int episodes_with_estimate) {
+  if (episodes_with_estimate <= 0) return "–";
+  return Fmt("%.3f", mean_m) + " ± " + Fmt("%.3f", std_m);
+}
+
 std::string MarkdownTable(const std::vector<TableRow>& rows) {
   std::string s =
       "| Method | N | RMSE (m) | Tri Valid (%) | Visibility (%) | Conv. (steps) | Coll. (%) | "
       "Track Loss | sqrt tr Σ (m) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const auto& m = r.metrics;
-    s += "| " + r.method + " | " + std::to_string(r.n) + " | " + MeanStd(m.rmse_m, "%.3f") +
+    s += "| " + r.method + " | " + std::to_string(r.n) + " | " + RmseCell(m.rmse_m.mean, m.rmse_m.std, m.rmse_m.n_total) +
          " | " + MeanStd(m.tri_valid_pct, "%.1f") + " | " + MeanStd(m.visibility_pct, "%.1f") +
          " | " + Fmt("%.1f", m.convergence_steps.mean) + " | " +
          Fmt("%.3f", m.collisions_pct.mean) + " | " + Fmt("%.1f", m.track_loss.mean) + " | " +

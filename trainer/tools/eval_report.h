@@ -17,6 +17,10 @@ struct TableRow {
   double mean_sqrt_trace_m = 0.0;
 };
 
+// The RMSE cell: mean ± std over the episodes with a valid triangulation, or "–" when no
+// episode had one (a policy that never triangulates must not read as 0 m).
+std::string RmseCell(double mean_m, double std_m, int episodes_with_estimate);
+
 TableRow MakeRow(const std::string& method, const EvalResult& r);
 std::string MarkdownTable(const std::vector<TableRow>& rows);
 nlohmann::json RowJson(const TableRow& row);

@@ -5,7 +5,7 @@
 #
 #   trainer/tools/train_all.sh [--steps N | --wall S] [--envs N] [--episodes E] [--out DIR]
 #                              [--bin DIR] [--fit F] [--threads T] [--conditions "a b ..."]
-#                              [--configs DIR]
+#                              [--configs DIR] [--set KEY=VALUE ...]
 #
 #   --steps N      budget per condition in global steps (default 2000); the curriculum is
 #                  compressed to end at F x N (--fit, default 0.8)
@@ -16,6 +16,9 @@
 #   --out DIR      output directory (default runs/table2): <out>/<condition>/..., table2.md/.json
 #   --configs DIR  directory of the <condition>.yaml files (default trainer/configs), e.g. variants
 #                  with another env: section; the scripted baseline runs on DIR/noisy.yaml's env
+#   --set KEY=VALUE  override one field of every condition's run file and of the baseline's env
+#                  (repeatable), e.g. --set env.spawn.max_pointing_error_deg=90 for Table II with
+#                  a wide initial pointing error
 set -euo pipefail
 export OPENBLAS_NUM_THREADS=1
 
@@ -24,6 +27,7 @@ repo="$(cd "$here/../.." && pwd)"
 steps=2000 wall="" envs=1024 episodes=1000 out=runs/table2 bin="$repo/build/trainer/tools"
 fit=0.8 threads=0 conditions="noisy clean no_aoi angular_only mlp_stacked"
 configs="$repo/trainer/configs"
+sets=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --steps) steps="$2"; wall=""; shift 2 ;;
@@ -36,6 +40,7 @@ while [[ $# -gt 0 ]]; do
     --threads) threads="$2"; shift 2 ;;
     --conditions) conditions="$2"; shift 2 ;;
     --configs) configs="$2"; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
     -h|--help) awk 'NR > 1 && /^#/ { print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "train_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -55,7 +60,7 @@ for c in $conditions; do
   mkdir -p "$out/$c"
   echo "=== $c: training (${budget[*]}, $envs worlds)"
   "$bin/datri-train" --config "$cfg" --out "$out/$c" --envs "$envs" --threads "$threads" \
-    "${budget[@]}" --no-tty 2>&1 | tee "$out/$c/train.log" | grep -E "stopped|error" || true
+    "${budget[@]}" ${sets[@]+"${sets[@]}"} --no-tty 2>&1 | tee "$out/$c/train.log" | grep -E "stopped|error" || true
   [[ -f "$out/$c/policy.datri" ]] || { echo "train_all.sh: $c produced no policy" >&2; exit 1; }
   echo "=== $c: evaluating ($episodes episodes at full difficulty)"
   "$bin/datri-eval" --config "$out/$c/env.yaml" --policy "$out/$c/policy.datri" --name "$c" \
@@ -64,7 +69,7 @@ for c in $conditions; do
   rows+=("$out/$c/eval.json")
 done
 echo "=== scripted baseline"
-"$bin/datri-eval" --config "$configs/noisy.yaml" --policy scripted --name scripted \
+"$bin/datri-eval" --config "$configs/noisy.yaml" ${sets[@]+"${sets[@]}"} --policy scripted --name scripted \
   --episodes "$episodes" --threads "$threads" --quiet --json "$out/scripted.json" > /dev/null
 rows+=("$out/scripted.json")
 "$bin/datri-eval" --table "${rows[@]}" --markdown "$out/table2.md" --json "$out/table2.json"

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <sys/wait.h>
@@ -60,6 +61,66 @@ TEST(DatriEval, BadConfigNamesTheField) {
   const Result r = RunEval("--config " + cfg + " --episodes 1");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("reward.s_tri"), std::string::npos) << r.out;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+// --set on the env gives the same evaluation as the field written into the file, for an env
+// file and for a run file (with or without the env. prefix), and it changes the result.
+TEST(DatriEval, SetOverridesEqualTheEditedFile) {
+  const std::string args = " --episodes 4 --envs 2 --threads 1 --seed 3 -q --json ";
+  const std::string env_file = TempPath("datri_eval_wide.yaml");
+  std::ofstream(env_file) << "spawn:\n  max_pointing_error_deg: 90\n";
+  const std::string run_file = TempPath("datri_eval_run.yaml");
+  std::ofstream(run_file) << "env:\n  spawn: {max_pointing_error_deg: 25}\ntrainer: {}\n";
+  struct Case {
+    std::string args, json;
+  };
+  const Case cases[] = {
+      {"--config " + env_file, TempPath("datri_eval_file.json")},
+      {"--set spawn.max_pointing_error_deg=90", TempPath("datri_eval_set.json")},
+      {"--config " + run_file + " --set env.spawn.max_pointing_error_deg=90",
+       TempPath("datri_eval_run_set.json")},
+      {"--config " + run_file + " --set spawn.max_pointing_error_deg=90",
+       TempPath("datri_eval_run_set2.json")},
+      {"", TempPath("datri_eval_default.json")},
+  };
+  for (const Case& c : cases) {
+    const Result r = RunEval(c.args + args + c.json);
+    ASSERT_EQ(r.code, 0) << c.args << "\n" << r.out;
+  }
+  const std::string reference = ReadAll(cases[0].json);
+  ASSERT_FALSE(reference.empty());
+  for (int i = 1; i < 4; ++i) EXPECT_EQ(ReadAll(cases[i].json), reference) << cases[i].args;
+  EXPECT_NE(ReadAll(cases[4].json), reference) << "the spawn override had no effect";
+}
+
+TEST(DatriEval, MisspeltSetKeyNamesTheField) {
+  const Result r = RunEval("--set spawn.max_pointing_eror_deg=90 --episodes 1");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("spawn.max_pointing_eror_deg"), std::string::npos) << r.out;
+  const Result bad = RunEval("--set spawn --episodes 1");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("KEY=VALUE"), std::string::npos) << bad.out;
+}
+
+// A row whose episodes never triangulated shows no RMSE instead of 0 m.
+TEST(DatriEval, TableShowsNoRmseWithoutAnEstimate) {
+  const std::string row = TempPath("datri_eval_blind.json");
+  const Result r = RunEval("--episodes 2 --envs 2 --threads 1 -q --json " + row);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(row);
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["method"] = "blind";
+  j["rmse_m"] = {{"mean", 0.0}, {"std", 0.0}, {"n", 0}, {"n_kept", 0}, {"p5", 0.0}, {"p95", 0.0}};
+  std::ofstream(row) << j.dump();
+  const std::string md = TempPath("datri_eval_blind.md");
+  const Result t = RunEval("--table " + row + " --markdown " + md);
+  ASSERT_EQ(t.code, 0) << t.out;
+  EXPECT_NE(ReadAll(md).find("| blind | 2 | – |"), std::string::npos) << ReadAll(md);
 }
 
 TEST(DatriEval, MissingPolicyFileFailsCleanly) {

@@ -2,7 +2,8 @@
 # datri-train end to end on a tiny run: a budget of 2 updates, then --resume to 4 updates. The
 # resumed run continues the counters of the checkpoint (update 3, 4 and global steps 48, 64
 # appended to the same curves.csv, as an uninterrupted 4-update run writes them), re-exports the
-# policy, and a bad run file is rejected with the field named.
+# policy, and a bad run file is rejected with the field named. A run with --set trains exactly as
+# the run file edited by hand, and a misspelt --set key is rejected with its path.
 set -euo pipefail
 train="$1"
 dir="$(mktemp -d)"
@@ -35,4 +36,18 @@ if "$train" --config "$dir/bad.yaml" --out "$dir/c" > "$dir/bad.log" 2>&1; then
   echo "bad config accepted"; exit 1
 fi
 grep -q "trainer.sequence_length" "$dir/bad.log" || { cat "$dir/bad.log"; exit 1; }
+# --set env.episode_s=2.0 against the same change written into the file.
+sed 's/episode_s: 1.0/episode_s: 2.0/' "$dir/run.yaml" > "$dir/run2.yaml"
+"$train" --config "$dir/run2.yaml" --out "$dir/d" --steps 32 --no-tty > "$dir/d.log" 2>&1
+"$train" --config "$dir/run.yaml" --set env.episode_s=2.0 --out "$dir/e" --steps 32 --no-tty \
+  > "$dir/e.log" 2>&1
+[[ "$(cut -d, -f5-15 "$dir/d/curves.csv")" == "$(cut -d, -f5-15 "$dir/e/curves.csv")" ]] || {
+  echo "--set run differs from the edited file"; exit 1; }
+[[ "$(cut -d, -f5-15 "$dir/d/curves.csv")" != "$(sed -n 1,3p "$dir/b/curves.csv" | cut -d, -f5-15)" ]] || {
+  echo "episode_s had no effect"; exit 1; }
+grep -q "episode_s: 2" "$dir/e/env.yaml" || { echo "env.yaml lacks the override"; exit 1; }
+grep -q -- "--set env.episode_s=2.0" "$dir/e/train.yaml" || { echo "train.yaml lacks the override"; exit 1; }
+if "$train" --config "$dir/run.yaml" --set env.spawn.max_pointing_eror_deg=90 --out "$dir/f" \
+  > "$dir/f.log" 2>&1; then echo "misspelt --set accepted"; exit 1; fi
+grep -q "env.spawn.max_pointing_eror_deg" "$dir/f.log" || { cat "$dir/f.log"; exit 1; }
 echo "ok"

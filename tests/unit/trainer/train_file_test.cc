@@ -106,26 +106,6 @@ TEST(TrainFile, ShippedConditionsDifferOnlyInTheirSetting) {
   EXPECT_EQ(TrainConfigToYaml(t.trainer), TrainConfigToYaml(noisy.trainer));
 }
 
-// The wide-spawn variants: each is its condition's file with env.spawn set to a 90 deg pointing
-// error and nothing else changed (compared as parsed YAML, so comments do not count).
-TEST(TrainFile, WideSpawnVariantsDifferOnlyInTheSpawn) {
-  const std::string dir = DATRI_SOURCE_DIR "/trainer/configs/";
-  for (const char* c : {"noisy", "clean", "no_aoi", "angular_only", "mlp_stacked"}) {
-    SCOPED_TRACE(c);
-    const std::string variant_file = dir + "wide_spawn/" + c + ".yaml";
-    const std::string base_file = dir + c + ".yaml";
-    const TrainFile variant = LoadTrainFileFromPath(variant_file);
-    const TrainFile base = LoadTrainFileFromPath(base_file);
-    EXPECT_DOUBLE_EQ(variant.env.spawn.max_pointing_error_deg, 90.0);
-    EXPECT_DOUBLE_EQ(base.env.spawn.max_pointing_error_deg, SpawnConfig{}.max_pointing_error_deg);
-
-    YAML::Node v = YAML::LoadFile(variant_file);
-    ASSERT_TRUE(v["env"]["spawn"]);
-    v["env"].remove("spawn");
-    EXPECT_EQ(YAML::Dump(v), YAML::Dump(YAML::LoadFile(base_file)));
-  }
-}
-
 // Every run file in trainer/configs (the conditions and the shipped policy's warm-start stages)
 // loads and validates; the stages train the paper's noisy condition (perception reward, AoI, GRU,
 // multi-source covariance) and hand over at the updates their imitation_updates say.
