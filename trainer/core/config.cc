@@ -24,6 +24,7 @@ void VisitFields(TrainConfig& c, F&& f) {
   f("seed", c.seed);
   f("num_threads", c.num_threads);
   f("device", c.device);
+  f("concurrent_critic", c.concurrent_critic);
   f("architecture", c.architecture);
   f("activation", c.activation);
   f("encoder_width", c.encoder_width);

@@ -15,6 +15,10 @@ struct TrainConfig {
   std::uint64_t seed = 1;        // seeds network init, sampling, minibatch order and the envs
   int num_threads = 2;           // torch intra-op threads [1, 256]; also set OPENBLAS_NUM_THREADS=1
   std::string device = "cpu";    // "cpu" | "cuda" (cuda requires a CUDA build and a GPU)
+  // Optimise the critic on a second thread while the actor's BPTT runs on this one. The two
+  // share no parameters and see the same minibatches, so the result is identical to the
+  // sequential order; it takes one more core (each thread uses num_threads torch threads).
+  bool concurrent_critic = true;
 
   // --- networks ---
   std::string architecture = "gru";  // actor: "gru" (MLP encoder + GRU) | "mlp" (stacked obs)

@@ -1,5 +1,6 @@
 #include "trainer/core/trainer.h"
 
+#include <ATen/Parallel.h>
 #include <torch/torch.h>
 #include <yaml-cpp/yaml.h>
 
@@ -9,8 +10,11 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 
+#include <dlfcn.h>
 #include <malloc.h>
 
 #include "agents/core/base/config_error.h"
@@ -20,24 +24,34 @@
 #include "trainer/core/running_stats.h"
 
 namespace datri::trainer {
-namespace {
 
-constexpr double kLog2Pi = 1.8378770664093453;
-constexpr int kCheckpointFormat = 1;
-
-// libtorch frees and reallocates tensors of several MiB on every op of the PPO update. With
-// glibc's defaults those blocks are mmap'ed and unmapped each time, so every op pays page faults
-// on fresh zeroed pages: on the 2-core machine that was half of the update's wall time (sys time
-// 13 s of a 25 s benchmark) and throughput doubled once freed memory stayed in the process.
-// Process-wide, once; the cost is that the peak heap is not returned to the kernel while training.
 void KeepFreedTensorMemory() {
   static std::once_flag once;
   std::call_once(once, [] {
     constexpr int kOneGiB = 1 << 30;
+    // One arena for every thread: a thread's own arena is a heap of at most 64 MiB that mmaps
+    // anything larger anew on every allocation and trims itself, so the concurrent critic's
+    // thread paid page faults on each op (sys time 55 s of a 75 s benchmark at 4096 worlds).
+    mallopt(M_ARENA_MAX, 1);
     mallopt(M_MMAP_THRESHOLD, kOneGiB);
     mallopt(M_TRIM_THRESHOLD, kOneGiB);
   });
 }
+
+void UseSingleThreadedBlas() {
+  // OpenBLAS reads OPENBLAS_NUM_THREADS when it is loaded, before main() runs, so setting the
+  // variable in the program is too late: without this call it ran every GEMM on one thread per
+  // core, and its idle threads spun in sched_yield against the env and critic threads (half of
+  // the process's CPU time was system time). Looked up at run time: a no-op with another BLAS.
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(1);
+}
+
+namespace {
+
+constexpr double kLog2Pi = 1.8378770664093453;
+constexpr int kCheckpointFormat = 1;
 
 torch::Tensor Activate(const torch::Tensor& x, bool relu) {
   return relu ? torch::relu(x) : torch::tanh(x);
@@ -249,6 +263,7 @@ struct Trainer::Impl {
       device = torch::Device(torch::kCUDA);
     }
     KeepFreedTensorMemory();
+    UseSingleThreadedBlas();
     torch::set_num_threads(cfg.num_threads);
     N = spec.num_envs;
     B = N * spec.num_agents;
@@ -531,18 +546,55 @@ struct Trainer::Impl {
       h0 = torch::zeros({chunks, 0}, torch::TensorOptions().device(device));
     }
     const int M = num_minibatches;
-    double pl = 0, vl = 0, ent = 0, kl = 0, cf = 0;
-    int count = 0;
     const int epochs = imitate ? cfg.imitation_epochs : cfg.num_epochs;
+    // Every epoch's minibatches, drawn up front in the order the sequential loop drew them.
+    std::vector<torch::Tensor> minibatches;
     for (int epoch = 0; epoch < epochs; ++epoch) {
       const torch::Tensor perm = torch::randperm(chunks, gen, torch::kLong);
       for (int m = 0; m < M; ++m) {
         const int64_t lo = chunks * m / M, hi = chunks * (m + 1) / M;
-        const torch::Tensor idx = perm.slice(0, lo, hi).to(device);
+        minibatches.push_back(perm.slice(0, lo, hi).to(device));
+      }
+    }
+    // The critic's steps depend on the minibatches only, not on the actor's: they run on
+    // their own thread (cfg.concurrent_critic) while the actor's loop below runs on this one.
+    double vl = 0;
+    const auto critic_pass = [&] {
+      for (const torch::Tensor& idx : minibatches) {
+        const torch::Tensor mask = masked ? mask_all.index_select(1, idx) : torch::Tensor();
+        vl += TimedCriticStep(state, ret, val_old, idx, mask, st);
+      }
+    };
+    std::exception_ptr critic_error;
+    std::thread critic_thread;
+    if (cfg.concurrent_critic) {
+      critic_thread = std::thread([&] {
+        try {
+          at::init_num_threads();  // this thread's intra-op threads: the configured number
+          critic_pass();
+        } catch (...) {
+          critic_error = std::current_exception();
+        }
+      });
+    } else {
+      critic_pass();
+    }
+    // Joins the critic's thread on every way out of the actor's loop, exceptions included.
+    struct Join {
+      std::thread& t;
+      ~Join() {
+        if (t.joinable()) t.join();
+      }
+    } join{critic_thread};
+
+    const auto actor_t0 = std::chrono::steady_clock::now();
+    double pl = 0, ent = 0, kl = 0, cf = 0;
+    int count = 0;
+    for (int epoch = 0; epoch < epochs; ++epoch) {
+      for (int m = 0; m < M; ++m) {
+        const torch::Tensor& idx = minibatches[static_cast<std::size_t>(epoch * M + m)];
         if (st.critic_only) {
-          const torch::Tensor mask = masked ? mask_all.index_select(1, idx) : torch::Tensor();
           ent += (0.5 + 0.5 * kLog2Pi + actor->log_std).sum().item<double>();
-          vl += TimedCriticStep(state, ret, val_old, idx, mask, st);
           ++count;
           continue;
         }
@@ -559,7 +611,6 @@ struct Trainer::Impl {
           actor_opt->step();
           pl += bc.item<double>();
           ent += entropy.item<double>();
-          vl += TimedCriticStep(state, ret, val_old, idx, mask, st);
           ++count;
           continue;
         }
@@ -588,16 +639,17 @@ struct Trainer::Impl {
         torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
         actor_opt->step();
 
-        const double value_loss = TimedCriticStep(state, ret, val_old, idx, mask, st);
-
         pl += s.loss.item<double>();
-        vl += value_loss;
         ent += entropy.item<double>();
         kl += s.approx_kl.item<double>();
         cf += s.clip_fraction.item<double>();
         ++count;
       }
     }
+    st.actor_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - actor_t0).count();
+    if (critic_thread.joinable()) critic_thread.join();
+    if (critic_error) std::rethrow_exception(critic_error);
     st.policy_loss = pl / count;
     st.value_loss = vl / count;
     st.entropy = ent / count;

@@ -52,6 +52,19 @@ struct SequenceTargets {
   float bootstrap_value = 0.0f;   // V(final state) used after the last step (0 if terminated)
 };
 
+// libtorch frees and reallocates tensors of several MiB on every op of the PPO update. With
+// glibc's defaults those blocks are mmap'ed and unmapped each time, so every op pays page faults
+// on fresh zeroed pages: on the 2-core machine that was half of the update's wall time (sys time
+// 13 s of a 25 s benchmark) and throughput doubled once freed memory stayed in the process.
+// Process-wide, once (the Trainer calls it); a program should call it before it starts threads,
+// since threads that allocated before keep their own arenas. The cost is that the peak heap is
+// not returned to the kernel while training.
+void KeepFreedTensorMemory();
+
+// Makes OpenBLAS (if it is the BLAS libtorch calls) single-threaded: torch's own threads and
+// the concurrent critic do the parallel work. The Trainer calls it.
+void UseSingleThreadedBlas();
+
 struct UpdateStats {
   std::int64_t update = 0;        // updates done, including this one
   std::int64_t global_step = 0;   // env steps so far (vector steps x num_envs)
@@ -79,8 +92,10 @@ struct UpdateStats {
   double fps = 0.0;               // env steps per second (rollout + optimisation)
   double seconds = 0.0;           // wall time of the update
   double rollout_seconds = 0.0;   // of which collecting the rollout (env + actor + critic)
-  double critic_seconds = 0.0;    // of which the critic's optimisation steps (the rest of the
-                                  // optimisation is the actor's BPTT, loss and Adam step)
+  double critic_seconds = 0.0;    // the critic's optimisation steps (on their own thread with
+                                  // concurrent_critic, overlapping the actor's)
+  double actor_seconds = 0.0;     // the actor's BPTT, loss and Adam steps (with imitation: its
+                                  // regression steps)
 };
 
 class Trainer {

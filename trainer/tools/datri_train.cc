@@ -88,31 +88,34 @@ std::string RunFileText(const std::string& config, const std::vector<std::string
 }
 
 // Throughput benchmark: `updates` timed updates (after one warm-up update) per number of worlds.
+// The actor's and the critic's optimisation are timed on their own threads: with
+// trainer.concurrent_critic they overlap, and the PPO update takes about the longer of the two.
 int Benchmark(const TrainFile& tf, const Args& a) {
-  std::printf("| worlds | env threads | torch threads | rollout x T | world steps/s | env step %% | "
-              "actor+critic fwd %% | PPO update %% | of which actor %% | of which critic %% | "
-              "s/update |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| worlds | env threads | torch threads | concurrent critic | rollout x T | "
+              "world steps/s | env step %% | actor+critic fwd %% | PPO update %% | actor opt. %% | "
+              "critic opt. %% | s/update |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int n : a.bench_envs) {
     VectorEnv venv(tf.env, n, tf.run.env_threads);
     TimedEnv env(venv);
     Trainer trainer(tf.trainer, env);
     trainer.RunUpdate();  // warm-up (allocations, first-touch)
     env.TakeStepSeconds();
-    double total = 0, rollout = 0, step = 0, critic = 0;
+    double total = 0, rollout = 0, step = 0, critic = 0, actor = 0;
     std::int64_t steps = 0;
     for (int u = 0; u < a.bench_updates; ++u) {
       const UpdateStats s = trainer.RunUpdate();
       total += s.seconds;
       rollout += s.rollout_seconds;
       critic += s.critic_seconds;
+      actor += s.actor_seconds;
       step += env.TakeStepSeconds();
       steps += static_cast<std::int64_t>(tf.trainer.rollout_length) * n;
     }
-    std::printf("| %d | %d | %d | %d | %.0f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f |\n", n,
-                venv.threads(), tf.trainer.num_threads, tf.trainer.rollout_length, steps / total,
-                100 * step / total, 100 * (rollout - step) / total,
-                100 * (total - rollout) / total, 100 * (total - rollout - critic) / total,
-                100 * critic / total, total / a.bench_updates);
+    std::printf("| %d | %d | %d | %s | %d | %.0f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f |\n", n,
+                venv.threads(), tf.trainer.num_threads, tf.trainer.concurrent_critic ? "yes" : "no",
+                tf.trainer.rollout_length, steps / total, 100 * step / total,
+                100 * (rollout - step) / total, 100 * (total - rollout) / total,
+                100 * actor / total, 100 * critic / total, total / a.bench_updates);
     std::fflush(stdout);
   }
   return 0;
@@ -261,8 +264,11 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
 }  // namespace
 
 int main(int argc, char** argv) {
-  // OpenBLAS must not start its own thread pool on top of torch's (read when it initialises).
+  // OpenBLAS must not run a thread pool of its own beside torch's. It reads this variable when
+  // it is loaded, which for libtorch's BLAS is before main(); the Trainer sets that one directly
+  // (UseSingleThreadedBlas), this covers a BLAS loaded later.
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  KeepFreedTensorMemory();  // before any thread exists, so that every thread shares the arena
   CLI::App app{"datri-train: MAPPO training of the shared datri policy on the vectorized "
                "environment (curriculum, checkpoints, training curves, policy export)"};
   Args a;

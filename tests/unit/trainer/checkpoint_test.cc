@@ -34,6 +34,40 @@ std::string TempPath(const std::string& name) {
                                                     std::to_string(::getpid()))).string();
 }
 
+// The critic optimised on its own thread while the actor's BPTT runs (the default) gives the
+// parameters and losses of the sequential order bit for bit, over PPO, imitation and
+// critic-only updates.
+TEST(ConcurrentCritic, EqualsTheSequentialOrder) {
+  TrainConfig warmup_then_ppo = SmallConfig();
+  warmup_then_ppo.num_minibatches = 2;
+  warmup_then_ppo.critic_warmup_updates = 1;
+  TrainConfig imitation = SmallConfig();
+  imitation.imitation_updates = 2;
+  for (const TrainConfig& c : {warmup_then_ppo, imitation}) {
+    SCOPED_TRACE(c.imitation_updates > 0 ? "imitation, then PPO" : "critic warm-up, then PPO");
+    TrainConfig seq = c;
+    seq.concurrent_critic = false;
+    ASSERT_TRUE(c.concurrent_critic);
+    ToyPointMassEnv env_a(SmallEnv()), env_b(SmallEnv()), env_c(SmallEnv());
+    Trainer a(c, env_a), b(seq, env_b);
+    const std::vector<float> initial_critic = Trainer(c, env_c).CriticParameters();
+    for (int u = 0; u < 3; ++u) {
+      SCOPED_TRACE(u);
+      const UpdateStats sa = a.RunUpdate();
+      const UpdateStats sb = b.RunUpdate();
+      EXPECT_EQ(sa.critic_only, c.critic_warmup_updates > u);
+      EXPECT_EQ(sa.imitation, c.imitation_updates > u);
+      EXPECT_EQ(a.ActorParameters(), b.ActorParameters());
+      EXPECT_EQ(a.CriticParameters(), b.CriticParameters());
+      EXPECT_EQ(sa.value_loss, sb.value_loss);
+      EXPECT_EQ(sa.policy_loss, sb.policy_loss);
+      EXPECT_EQ(sa.entropy, sb.entropy);
+      EXPECT_GT(sa.critic_seconds, 0.0);
+    }
+    EXPECT_NE(a.CriticParameters(), initial_critic);  // the critic did learn
+  }
+}
+
 // Save after two updates, restore into a fresh trainer and env, run the third update: actor,
 // critic and statistics match the uninterrupted run bit for bit.
 TEST(Checkpoint, ResumeReproducesTheUninterruptedRun) {
