@@ -5,6 +5,7 @@
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/rng.h"
+#include "agents/core/base/yaml_override.h"
 #include "agents/core/base/yaml_util.h"
 
 namespace datri::deploy {
@@ -98,36 +99,6 @@ SystemConfig LoadSystemConfig(const YAML::Node& node, std::string_view path) {
   return s;
 }
 
-void ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides) {
-  for (const std::string& o : overrides) {
-    const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw ConfigError(o, "override must be key.path=value");
-    const std::string key = o.substr(0, eq);
-    YAML::Node value;
-    try {
-      value = YAML::Load(o.substr(eq + 1));
-    } catch (const YAML::Exception& e) {
-      throw ConfigError(key, std::string("cannot parse override value: ") + e.what());
-    }
-    std::vector<std::string> parts;
-    std::stringstream ss(key);
-    for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
-    // Walk with explicit node copies (yaml-cpp nodes are references into the document).
-    std::vector<YAML::Node> chain{root};
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-      YAML::Node next = chain.back()[parts[i]];
-      if (!next || next.IsNull()) {
-        chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-        next = chain.back()[parts[i]];
-      }
-      if (!next.IsMap()) throw ConfigError(key, "'" + parts[i] + "' is not a mapping");
-      chain.push_back(next);
-    }
-    chain.back()[parts.back()] = value;
-  }
-}
-
 Scenario ScenarioFromYaml(YAML::Node root, const std::string& file) {
   if (!root || !root.IsMap()) throw ConfigError("<root>", "scenario must be a mapping");
   RejectUnknownKeys(root, "", {"env", "system"});
@@ -151,7 +122,7 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   } catch (const YAML::Exception& e) {
     throw std::runtime_error("cannot read scenario '" + file + "': " + e.what());
   }
-  ApplyOverrides(root, overrides);
+  ApplyYamlOverrides(root, overrides);
   return ScenarioFromYaml(root, file);
 }
 

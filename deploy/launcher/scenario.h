@@ -77,9 +77,7 @@ struct Scenario {
 
 void Validate(const SystemConfig& s, std::string_view path = "system");
 SystemConfig LoadSystemConfig(const YAML::Node& node, std::string_view path = "system");
-// Applies "a.b.c=value" overrides (value parsed as YAML) to a document.
-void ApplyOverrides(YAML::Node& root, const std::vector<std::string>& overrides);
-// Loads, applies overrides, validates. Throws ConfigError naming the field.
+// Loads, applies "a.b.c=value" overrides (agents/core/base/yaml_override.h), validates. Throws ConfigError naming the field.
 Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides = {});
 Scenario ScenarioFromYaml(YAML::Node root, const std::string& file);
 

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,13 +22,21 @@ struct YamlAssignment {
   YAML::Node value;
 };
 
+// Appends the pieces into one string (instead of chains of operator+, on which GCC 12 at -O3
+// reports a false -Wrestrict).
+inline std::string JoinText(std::initializer_list<std::string_view> pieces) {
+  std::string out;
+  for (std::string_view p : pieces) out.append(p);
+  return out;
+}
+
 // Parses "a.b.c=value". Throws ConfigError on a missing '=', an empty key or path element, or a
 // value that is not YAML.
 inline YamlAssignment ParseYamlAssignment(std::string_view text) {
-  const std::string quoted = "'" + std::string(text) + "'";
+  const std::string quoted = JoinText({"--set '", text, "'"});
   const std::size_t eq = text.find('=');
   if (eq == std::string_view::npos)
-    throw ConfigError("--set " + quoted, "expected KEY=VALUE, e.g. env.spawn.max_pointing_error_deg=90");
+    throw ConfigError(quoted, "expected KEY=VALUE, e.g. env.spawn.max_pointing_error_deg=90");
   const std::string_view path = text.substr(0, eq);
   const std::string value = std::string(text.substr(eq + 1));
   YamlAssignment a;
@@ -36,16 +45,16 @@ inline YamlAssignment ParseYamlAssignment(std::string_view text) {
     const std::size_t dot = path.find('.', start);
     const std::string_view key = path.substr(start, dot == std::string_view::npos ? dot : dot - start);
     if (key.empty())
-      throw ConfigError("--set " + quoted, "empty key in '" + std::string(path) + "'");
+      throw ConfigError(quoted, JoinText({"empty key in '", path, "'"}));
     a.keys.emplace_back(key);
     if (dot == std::string_view::npos) break;
     start = dot + 1;
   }
-  if (value.empty()) throw ConfigError(std::string(path), "no value after '=' in --set " + quoted);
+  if (value.empty()) throw ConfigError(path, JoinText({"no value after '=' in ", quoted}));
   try {
     a.value = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(std::string(path), "cannot parse the value '" + value + "' as YAML: " + e.msg);
+    throw ConfigError(path, JoinText({"cannot parse the value '", value, "' as YAML: ", e.msg}));
   }
   return a;
 }
@@ -59,14 +68,16 @@ inline void ApplyYamlAssignment(YAML::Node& root, const YamlAssignment& a) {
   for (std::size_t i = 0; i < a.keys.size(); ++i) {
     if (!cur.IsMap())
       throw ConfigError(path.empty() ? "(root)" : path,
-                        "is not a mapping, so it has no field '" + a.keys[i] + "'");
+                        JoinText({"is not a mapping, so it has no field '", a.keys[i], "'"}));
     path = JoinPath(path, a.keys[i]);
     if (i + 1 == a.keys.size()) {
       cur[a.keys[i]] = a.value;
       return;
     }
     const YAML::Node& const_cur = cur;
-    if (!const_cur[a.keys[i]]) cur[a.keys[i]] = YAML::Node(YAML::NodeType::Map);
+    const YAML::Node existing = const_cur[a.keys[i]];
+    // A missing key and an empty one ("env:" with nothing under it) both become a mapping.
+    if (!existing || existing.IsNull()) cur[a.keys[i]] = YAML::Node(YAML::NodeType::Map);
     // reset, not assignment: assigning one yaml-cpp node to another copies the value over it.
     cur.reset(cur[a.keys[i]]);
   }
@@ -82,7 +93,7 @@ inline YAML::Node ReadYamlFile(const std::string& file) {
   try {
     return YAML::LoadFile(file);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file, std::string("cannot read YAML: ") + e.what());
+    throw ConfigError(file, JoinText({"cannot read YAML: ", e.what()}));
   }
 }
 

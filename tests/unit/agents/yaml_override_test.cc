@@ -41,6 +41,13 @@ TEST(YamlOverride, CreatesMissingMappingsOnTheWay) {
   EXPECT_EQ(empty["a"]["b"].as<int>(), 1);
 }
 
+TEST(YamlOverride, AnEmptyMappingIsFilledIn) {
+  YAML::Node root = YAML::Load("env:\nsystem: {dds: cyclonedds}");
+  ApplyYamlOverrides(root, {"env.spawn.max_pointing_error_deg=90"});
+  EXPECT_EQ(root["env"]["spawn"]["max_pointing_error_deg"].as<int>(), 90);
+  EXPECT_EQ(root["system"]["dds"].as<std::string>(), "cyclonedds");
+}
+
 TEST(YamlOverride, ValuesAreParsedAsYaml) {
   YAML::Node root;
   ApplyYamlOverrides(root, {"n=1e-4", "flag=false", "name=perception", "v=[1, 2.5, 3]",
