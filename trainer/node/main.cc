@@ -1,11 +1,14 @@
 // datri-trainer: online MAPPO over DDS (see trainer_node.h).
 #include "trainer/node/trainer_node.h"
+#include "trainer/core/trainer.h"
 
 #include <cstdlib>
 
 #include <spdlog/spdlog.h>
 
 int main(int argc, char** argv) {
+  // Before the DDS threads exist, so that every thread, the critic's included, shares one arena.
+  datri::trainer::KeepFreedTensorMemory();
   CLI::App app("datri-trainer: online MAPPO from the agents' transitions; publishes PolicyWeights",
                "datri-trainer");
   datri::deploy::NodeArgs args;
