@@ -3,6 +3,7 @@
 #include <ostream>
 
 #include "agents/core/base/config_error.h"
+#include "agents/core/base/yaml_override.h"
 #include "agents/core/base/yaml_util.h"
 #include "agents/core/observation.h"
 
@@ -66,15 +67,7 @@ TrainFile LoadTrainFile(const YAML::Node& root) {
   return t;
 }
 
-TrainFile LoadTrainFileFromPath(const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file, std::string("cannot read YAML: ") + e.what());
-  }
-  return LoadTrainFile(root);
-}
+TrainFile LoadTrainFileFromPath(const std::string& file) { return LoadTrainFile(ReadYamlFile(file)); }
 
 void WriteCurveHeader(std::ostream& os) {
   os << "update,global_step,env_steps,wall_s,mean_reward,episodes,episode_return,"

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "agents/core/base/yaml_override.h"
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_util.h"
 #include "agents/core/observation.h"
@@ -59,15 +60,7 @@ EnvConfig LoadEnvConfig(const YAML::Node& node, std::string_view path) {
   return c;
 }
 
-EnvConfig LoadEnvConfigFile(const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file, std::string("cannot read YAML: ") + e.what());
-  }
-  return LoadEnvConfig(root, "");
-}
+EnvConfig LoadEnvConfigFile(const std::string& file) { return LoadEnvConfig(ReadYamlFile(file), ""); }
 
 std::string SummarizeEnvConfig(const EnvConfig& c) {
   std::ostringstream os;
