@@ -17,6 +17,11 @@ struct DynamicsConfig {
   double pan_rate_scale = 1.5;            // gimbal pan rate per unit action [rad/s], (0, 10]
   double tilt_rate_scale = 1.5;           // gimbal tilt rate per unit action [rad/s], (0, 10]
   double zoom_rate_scale = 3.0;           // zoom rate per unit action [1/s], (0, 100]
+  // Autopilot altitude floor [m], [0, 1000]; 0 = none. Above it the commanded vertical velocity
+  // is limited to -0.5/s * (z - floor), below it raised to 0.5/s * (floor - z), as a flight
+  // controller's minimum-altitude guard does: the vehicle settles at the floor instead of
+  // flying into the ground.
+  double altitude_floor_m = 0.0;
 };
 
 struct GimbalConfig {

@@ -22,6 +22,7 @@ void Validate(const DynamicsConfig& c, std::string_view p) {
   CheckAbove(F(p, "pan_rate_scale"), c.pan_rate_scale, 0.0, 10.0);
   CheckAbove(F(p, "tilt_rate_scale"), c.tilt_rate_scale, 0.0, 10.0);
   CheckAbove(F(p, "zoom_rate_scale"), c.zoom_rate_scale, 0.0, 100.0);
+  CheckRange(F(p, "altitude_floor_m"), c.altitude_floor_m, 0.0, 1000.0);
 }
 
 void Validate(const GimbalConfig& c, std::string_view p) {
@@ -79,7 +80,8 @@ DynamicsConfig LoadDynamicsConfig(const YAML::Node& n, std::string_view p) {
   DynamicsConfig c;
   RejectUnknownKeys(n, p,
                     {"velocity_time_constant_s", "accel_limit", "vel_xy_scale", "vel_z_scale",
-                     "yaw_rate_scale", "pan_rate_scale", "tilt_rate_scale", "zoom_rate_scale"});
+                     "yaw_rate_scale", "pan_rate_scale", "tilt_rate_scale", "zoom_rate_scale",
+                     "altitude_floor_m"});
   ReadField(n, "velocity_time_constant_s", p, c.velocity_time_constant_s);
   ReadField(n, "accel_limit", p, c.accel_limit);
   ReadField(n, "vel_xy_scale", p, c.vel_xy_scale);
@@ -88,6 +90,7 @@ DynamicsConfig LoadDynamicsConfig(const YAML::Node& n, std::string_view p) {
   ReadField(n, "pan_rate_scale", p, c.pan_rate_scale);
   ReadField(n, "tilt_rate_scale", p, c.tilt_rate_scale);
   ReadField(n, "zoom_rate_scale", p, c.zoom_rate_scale);
+  ReadField(n, "altitude_floor_m", p, c.altitude_floor_m);
   Validate(c, p);
   return c;
 }

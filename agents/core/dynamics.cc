@@ -20,6 +20,7 @@ DynamicsParams NominalDynamicsParams(const AgentConfig& c) {
   p.tilt_min = DegToRad(c.gimbal.tilt_min_deg);
   p.tilt_max = DegToRad(c.gimbal.tilt_max_deg);
   p.zoom_max = c.zoom.z_max;
+  p.altitude_floor = c.dynamics.altitude_floor_m;
   return p;
 }
 
@@ -64,8 +65,14 @@ int Step(AgentState& s, const Action& action, const DynamicsParams& prm, double 
   const auto& k = prm.action_scale;
 
   // Velocity: first-order tracking with an acceleration-norm limit.
-  const Eigen::Vector3d v_cmd(k[kActVx] * a[kActVx], k[kActVy] * a[kActVy],
-                              k[kActVz] * a[kActVz]);
+  Eigen::Vector3d v_cmd(k[kActVx] * a[kActVx], k[kActVy] * a[kActVy], k[kActVz] * a[kActVz]);
+  if (prm.altitude_floor > 0.0) {
+    // Proportional guard with a 2 s time constant: with the velocity lag tau the approach has
+    // the damping ratio 1/(2 sqrt(0.5 tau)), 1.29 at the nominal 0.3 s and 1.05 at the slowest
+    // randomised 0.45 s, so the vehicle settles onto the floor without passing through it.
+    constexpr double kFloorGainPerS = 0.5;
+    v_cmd.z() = std::max(v_cmd.z(), kFloorGainPerS * (prm.altitude_floor - s.p_W.z()));
+  }
   const Eigen::Vector3d v_old = s.v_W;
   Eigen::Vector3d dv = (v_cmd - v_old) * (1.0 - std::exp(-dt / prm.time_constant));
   const double dv_max = prm.accel_limit * dt;

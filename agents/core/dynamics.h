@@ -2,6 +2,7 @@
 //
 // Per step of length dt, with the action first sanitised (SanitizeAction) and scaled:
 //   v_cmd  = (s_vx a_vx, s_vy a_vy, s_vz a_vz)                           (world frame)
+//   with an altitude floor h > 0: v_cmd_z = max(v_cmd_z, 0.5/s * (h - z))   (minimum-altitude guard)
 //   dv     = (v_cmd - v)(1 - exp(-dt/tau)), its norm clipped to accel_limit * dt
 //            (exact discretisation of v_dot = (v_cmd - v)/tau while the limit is inactive)
 //   p     += (v_old + v_new)/2 * dt
@@ -30,6 +31,7 @@ struct DynamicsParams {
   double tilt_min = 0.0;                             // [rad]
   double tilt_max = 0.0;                             // [rad]
   double zoom_max = 10.0;                            // zoom in [1, zoom_max]
+  double altitude_floor = 0.0;                       // [m], 0 = no floor
 };
 
 // The configuration's nominal numbers.

@@ -263,10 +263,16 @@ int main(int argc, char** argv) {
         trace << r.world << "," << r.episode << "," << r.step.step << "," << r.t_s << ","
               << r.step.tri_valid << "," << r.step.visible << "," << r.step.error_m << ","
               << r.step.sqrt_trace_m << "," << r.step.collisions << ","
-              << r.step.mean_target_distance_m << "," << ToString(r.step.end) << ","
-              << r.p_WT.x() << "," << r.p_WT.y() << "," << r.p_WT.z();
-        for (int i = 0; i < c; ++i)
-          trace << "," << r.p_agents[i].x() << "," << r.p_agents[i].y() << "," << r.p_agents[i].z();
+              << r.step.mean_target_distance_m << "," << ToString(r.step.end);
+        // An episode's last row has no positions (the world was reset): empty cells, not zeros.
+        const auto position = [&trace, &r](const Eigen::Vector3d& p) {
+          if (r.has_truth)
+            trace << "," << p.x() << "," << p.y() << "," << p.z();
+          else
+            trace << ",,,";
+        };
+        position(r.p_WT);
+        for (int i = 0; i < c; ++i) position(r.p_agents[i]);
         trace << "\n";
       };
     }

@@ -39,6 +39,11 @@ TEST(AgentConfigTest, ValidationNamesTheField) {
   }
   {
     AgentConfig c;
+    c.dynamics.altitude_floor_m = -1;
+    EXPECT_EQ(FieldOf(c), "dynamics.altitude_floor_m");
+  }
+  {
+    AgentConfig c;
     c.gimbal.tilt_min_deg = 50;
     c.gimbal.tilt_max_deg = 40;
     EXPECT_EQ(FieldOf(c), "gimbal.tilt_min_deg");
@@ -67,13 +72,14 @@ TEST(AgentConfigTest, ValidationNamesTheField) {
 
 TEST(AgentConfigTest, YamlOverridesAndKeepsDefaults) {
   const YAML::Node n = YAML::Load(R"(
-dynamics: {accel_limit: 5.0}
+dynamics: {accel_limit: 5.0, altitude_floor_m: 6.5}
 camera: {width_px: 640, height_px: 480, hfov_deg: 90}
 detection: {pixel_sigma_px: 1.0}
 )");
   const AgentConfig c = LoadAgentConfig(n, "agent");
   EXPECT_EQ(c.dynamics.accel_limit, 5.0);
   EXPECT_EQ(c.dynamics.velocity_time_constant_s, 0.3);
+  EXPECT_EQ(c.dynamics.altitude_floor_m, 6.5);
   EXPECT_EQ(c.camera.width_px, 640);
   EXPECT_NEAR(FocalLength0Px(c.camera), 320.0, 1e-9);  // tan(45 deg) = 1
   EXPECT_EQ(c.detection.pixel_sigma_px, 1.0);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -58,6 +60,87 @@ TEST(DynamicsTest, AccelerationLimitRespectedAndSpeedReached) {
   }
   EXPECT_TRUE(saturated);  // the limit was the active constraint at the start
   EXPECT_NEAR((s.v_W - v_cmd).norm(), 0.0, 1e-3);
+}
+
+// Near the floor the closed loop is the linear system tau v' = (h - z)/2 - v, z' = v. The
+// reference integrates it with RK4 at a step 100 times finer.
+TEST(DynamicsTest, AltitudeFloorFollowsTheGuardOde) {
+  AgentConfig cfg;
+  cfg.dynamics.altitude_floor_m = 5.0;
+  const DynamicsParams prm = NominalDynamicsParams(cfg);
+  AgentState s;
+  s.p_W = Eigen::Vector3d(0.0, 0.0, 7.0);  // 2 m above: the guard (-1 m/s) beats the -2 m/s command
+  Action a = Zero();
+  a[kActVz] = -1.0;
+  double z = 7.0, v = 0.0;
+  const auto deriv = [](double zz, double vv) {
+    return std::array<double, 2>{vv, (0.5 * (5.0 - zz) - vv) / 0.3};
+  };
+  const double h = kDt / 100.0;
+  for (int k = 1; k <= 450; ++k) {
+    Step(s, a, prm, kDt);
+    for (int j = 0; j < 100; ++j) {
+      const auto k1 = deriv(z, v);
+      const auto k2 = deriv(z + 0.5 * h * k1[0], v + 0.5 * h * k1[1]);
+      const auto k3 = deriv(z + 0.5 * h * k2[0], v + 0.5 * h * k2[1]);
+      const auto k4 = deriv(z + h * k3[0], v + h * k3[1]);
+      z += h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]);
+      v += h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]);
+    }
+    // The step holds the guard's command over dt (zero-order hold): O(dt) deviation.
+    EXPECT_NEAR(s.p_W.z(), z, 0.02) << "t=" << k * kDt;
+    EXPECT_NEAR(s.v_W.z(), v, 0.05) << "t=" << k * kDt;
+  }
+  EXPECT_NEAR(s.p_W.z(), 5.0, 0.02);
+}
+
+TEST(DynamicsTest, AltitudeFloorStopsAFullDescentAndLiftsFromBelow) {
+  AgentConfig cfg;
+  cfg.dynamics.altitude_floor_m = 5.0;
+  DynamicsParams prm = NominalDynamicsParams(cfg);
+  prm.time_constant = 0.45;  // the slowest randomised lag: the least damped approach
+  AgentState s;
+  s.p_W = Eigen::Vector3d(0.0, 0.0, 20.0);
+  Action a = Zero();
+  a[kActVx] = 1.0;
+  a[kActVz] = -1.0;
+  double z_min = s.p_W.z();
+  for (int k = 0; k < 600; ++k) {
+    Step(s, a, prm, kDt);
+    z_min = std::min(z_min, s.p_W.z());
+  }
+  EXPECT_GT(z_min, 5.0 - 0.02);
+  EXPECT_NEAR(s.p_W.z(), 5.0, 1e-3);
+  EXPECT_NEAR(s.v_W.x(), 6.0, 1e-3);  // horizontal flight is not touched
+
+  // From below, a hover command climbs to the floor; above it the guard lets go (no setpoint).
+  AgentState low;
+  low.p_W = Eigen::Vector3d(0.0, 0.0, 1.0);
+  double z_max = low.p_W.z();
+  for (int k = 0; k < 600; ++k) {
+    Step(low, Zero(), prm, kDt);
+    z_max = std::max(z_max, low.p_W.z());
+  }
+  EXPECT_LT(z_max, 5.0 + 0.02);
+  EXPECT_NEAR(low.p_W.z(), 5.0, 1e-2);
+}
+
+TEST(DynamicsTest, AltitudeFloorInactiveFarAboveIt) {
+  AgentConfig with_floor;
+  with_floor.dynamics.altitude_floor_m = 1.0;
+  const DynamicsParams guarded = NominalDynamicsParams(with_floor);
+  const DynamicsParams free = NominalDynamicsParams(AgentConfig{});
+  AgentState a_state, b_state;
+  a_state.p_W = b_state.p_W = Eigen::Vector3d(3.0, -2.0, 50.0);
+  Action a = Zero();
+  a[kActVz] = -1.0;
+  a[kActVx] = 0.4;
+  for (int k = 0; k < 300; ++k) {  // 10 s at 2 m/s: stays above 30 m, the guard never binds
+    Step(a_state, a, guarded, kDt);
+    Step(b_state, a, free, kDt);
+  }
+  EXPECT_EQ(a_state.p_W, b_state.p_W);
+  EXPECT_EQ(a_state.v_W, b_state.v_W);
 }
 
 TEST(DynamicsTest, OutOfRangeActionsAreClipped) {

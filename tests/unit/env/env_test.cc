@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -195,6 +196,36 @@ TEST(VectorEnv, LeavingTheArenaIsTerminal) {
   env.Step(b.actions.data(), b.Out());
   EXPECT_EQ(b.terminated[0], 1);
   EXPECT_EQ(env.LastStep(0).end, EndReason::kOutOfBounds);
+}
+
+// A policy that only ever descends flies into the ground; with the autopilot's altitude floor
+// the same actions settle at the floor and the episode runs to its time limit.
+TEST(VectorEnv, AltitudeFloorTurnsAGroundCrashIntoAHover) {
+  for (const double floor_m : {0.0, 5.0}) {
+    EnvConfig cfg = FullDifficulty();
+    cfg.episode_s = 30.0;
+    cfg.termination.target_lost_s = 1e3;
+    cfg.agent.dynamics.altitude_floor_m = floor_m;
+    VectorEnv env(cfg, 1, 1);
+    Buffers b(env);
+    for (int i = 0; i < cfg.num_agents; ++i) b.actions[i * agents::kActionDim + agents::kActVz] = -1.0f;
+    env.Reset(3, b.obs.data(), b.state.data());
+    double z_min = 1e9;
+    EndReason end = EndReason::kNone;
+    for (int k = 0; k < env.config().EpisodeSteps() && end == EndReason::kNone; ++k) {
+      env.Step(b.actions.data(), b.Out());
+      end = env.LastStep(0).end;
+      if (end == EndReason::kNone)
+        for (int i = 0; i < cfg.num_agents; ++i) z_min = std::min(z_min, env.AgentTruth(0, i).p_W.z());
+    }
+    if (floor_m == 0.0) {
+      EXPECT_EQ(end, EndReason::kOutOfBounds);
+      EXPECT_LT(z_min, cfg.termination.min_altitude_m + 0.2);
+    } else {
+      EXPECT_EQ(end, EndReason::kTruncated);
+      EXPECT_GT(z_min, floor_m - 0.05);
+    }
+  }
 }
 
 TEST(VectorEnv, LosingTheTargetBeyondTheTimeoutIsTerminal) {

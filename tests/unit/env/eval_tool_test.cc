@@ -1,11 +1,14 @@
 // datri-eval end to end: a short run writes a well-formed Table II row; bad input fails cleanly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 namespace {
@@ -121,6 +124,45 @@ TEST(DatriEval, TableShowsNoRmseWithoutAnEstimate) {
   const Result t = RunEval("--table " + row + " --markdown " + md);
   ASSERT_EQ(t.code, 0) << t.out;
   EXPECT_NE(ReadAll(md).find("| blind | 2 | – |"), std::string::npos) << ReadAll(md);
+}
+
+// The trace holds each step of each episode; an episode's last row has no positions (the world
+// was reset in that step), and within an episode no agent moves faster than its speed limit.
+TEST(DatriEval, TraceRowsFollowTheEpisodes) {
+  const std::string csv = TempPath("datri_eval_trace.csv");
+  const Result r = RunEval("--episodes 2 --envs 1 --threads 1 -q --set episode_s=1.0 --trace " +
+                           csv + " --trace-episodes 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(f, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    ASSERT_EQ(cells.size(), 20u) << line;  // 11 metrics, target and 2 agents x 3
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 60u);  // 2 episodes x 30 steps of 1/30 s
+  // Full difficulty randomises each velocity scale by up to x1.15.
+  const double max_step_m = 1.15 * std::hypot(6.0, 6.0, 2.0) / 30.0 + 1e-6;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const bool last = (k % 30) == 29;
+    EXPECT_EQ(rows[k][10], last ? "truncated" : "none") << k;
+    for (int c = 11; c < 20; ++c) EXPECT_EQ(rows[k][c].empty(), last) << k << " col " << c;
+    if (last || k % 30 == 0) continue;
+    for (int a = 0; a < 2; ++a) {
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const double dp = std::stod(rows[k][14 + 3 * a + j]) - std::stod(rows[k - 1][14 + 3 * a + j]);
+        d2 += dp * dp;
+      }
+      EXPECT_LE(std::sqrt(d2), max_step_m) << "row " << k << " agent " << a;
+    }
+  }
 }
 
 TEST(DatriEval, MissingPolicyFileFailsCleanly) {

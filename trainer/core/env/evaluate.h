@@ -60,8 +60,15 @@ struct TraceRow {
   int episode = 0;  // episode count of that world
   StepMetrics step;
   double t_s = 0.0;
+  // Truth after the step; the environment resets a world in the step that ends its episode, so
+  // an episode's last row has none (has_truth false, positions zero).
+  bool has_truth = false;
   Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();
-  std::array<Eigen::Vector3d, agents::kMaxAgents> p_agents{};
+  std::array<Eigen::Vector3d, agents::kMaxAgents> p_agents = [] {
+    std::array<Eigen::Vector3d, agents::kMaxAgents> p;  // Eigen leaves a vector uninitialised
+    p.fill(Eigen::Vector3d::Zero());
+    return p;
+  }();
 };
 
 struct EvalOptions {
