@@ -16,9 +16,10 @@
 #   --out DIR      output directory (default runs/table2): <out>/<condition>/..., table2.md/.json
 #   --configs DIR  directory of the <condition>.yaml files (default trainer/configs), e.g. variants
 #                  with another env: section; the scripted baseline runs on DIR/noisy.yaml's env
-#   --set KEY=VALUE  override one field of every condition's run file and of the baseline's env
-#                  (repeatable), e.g. --set env.spawn.max_pointing_error_deg=90 for Table II with
-#                  a wide initial pointing error
+#   --set KEY=VALUE  override one field of every condition's run file (repeatable), e.g.
+#                  --set env.spawn.max_pointing_error_deg=90 for Table II with a wide initial
+#                  pointing error; env.* keys also reach the scripted baseline's evaluation,
+#                  trainer.* and run.* keys (e.g. trainer.concurrent_critic=false) only training
 set -euo pipefail
 export OPENBLAS_NUM_THREADS=1
 
@@ -27,7 +28,7 @@ repo="$(cd "$here/../.." && pwd)"
 steps=2000 wall="" envs=1024 episodes=1000 out=runs/table2 bin="$repo/build/trainer/tools"
 fit=0.8 threads=0 conditions="noisy clean no_aoi angular_only mlp_stacked"
 configs="$repo/trainer/configs"
-sets=()
+sets=() env_sets=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --steps) steps="$2"; wall=""; shift 2 ;;
@@ -40,7 +41,9 @@ while [[ $# -gt 0 ]]; do
     --threads) threads="$2"; shift 2 ;;
     --conditions) conditions="$2"; shift 2 ;;
     --configs) configs="$2"; shift 2 ;;
-    --set) sets+=(--set "$2"); shift 2 ;;
+    --set) sets+=(--set "$2")
+      if [[ "$2" == env.* ]]; then env_sets+=(--set "$2"); fi
+      shift 2 ;;
     -h|--help) awk 'NR > 1 && /^#/ { print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "train_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -69,7 +72,7 @@ for c in $conditions; do
   rows+=("$out/$c/eval.json")
 done
 echo "=== scripted baseline"
-"$bin/datri-eval" --config "$configs/noisy.yaml" ${sets[@]+"${sets[@]}"} --policy scripted --name scripted \
+"$bin/datri-eval" --config "$configs/noisy.yaml" ${env_sets[@]+"${env_sets[@]}"} --policy scripted --name scripted \
   --episodes "$episodes" --threads "$threads" --quiet --json "$out/scripted.json" > /dev/null
 rows+=("$out/scripted.json")
 "$bin/datri-eval" --table "${rows[@]}" --markdown "$out/table2.md" --json "$out/table2.json"
