@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/scripted_policy.h"
@@ -170,6 +171,27 @@ TEST(VectorEnv, TimeLimitIsATruncationWithFinalState) {
   // final_state is the last state of the old episode (time fraction 1), state the new one's (0).
   EXPECT_FLOAT_EQ(b.final_state[time_index], 1.0f);
   EXPECT_FLOAT_EQ(b.state[time_index], 0.0f);
+}
+
+// Two evaluation seeds must give two sets of episodes: under a seed + index rule seed 3's world
+// 0 would be seed 2's world 1.
+TEST(VectorEnv, SeedsGiveDisjointWorlds) {
+  EXPECT_EQ(WorldSeed(1, 0), 1u);  // seed 1 keeps world seeds 1, 2, 3, ...
+  EXPECT_EQ(WorldSeed(1, 7), 8u);
+  EXPECT_EQ(WorldSeed(2, 0), (std::uint64_t{1} << 32) + 1);
+  const EnvConfig cfg = FullDifficulty();
+  const int n = 8;
+  VectorEnv env(cfg, n, 1);
+  Buffers b(env);
+  const auto spawns = [&](std::uint64_t seed) {
+    env.Reset(seed, b.obs.data(), b.state.data());
+    std::vector<Eigen::Vector3d> p;
+    for (int e = 0; e < n; ++e) p.push_back(env.AgentTruth(e, 0).p_W);
+    return p;
+  };
+  const auto two = spawns(2), three = spawns(3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) EXPECT_NE(two[i], three[j]) << "seed 2 world " << i << ", seed 3 world " << j;
 }
 
 TEST(VectorEnv, CrashIsTerminalWithPenalty) {

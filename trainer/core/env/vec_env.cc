@@ -64,7 +64,7 @@ struct VectorEnv::World {
     frame.assign(static_cast<std::size_t>(frame_dim), 0.0f);
   }
 
-  std::uint64_t seed = 0;        // world seed = env seed + world index
+  std::uint64_t seed = 0;        // WorldSeed(env seed, world index)
   std::uint64_t episode_index = 0;
   Rng rng;
   CurriculumLevels levels{};
@@ -234,11 +234,16 @@ bool VectorEnv::LoadState(std::string_view bytes) {
   return true;
 }
 
+std::uint64_t WorldSeed(std::uint64_t seed, int world) {
+  // Unsigned arithmetic wraps, so seed 0 owns the last block: still disjoint from the others.
+  return (seed - 1) * (std::uint64_t{1} << 32) + 1 + static_cast<std::uint64_t>(world);
+}
+
 void VectorEnv::Reset(std::uint64_t seed, float* obs, float* state) {
   auto body = [&](int b, int e) {
     for (int w = b; w < e; ++w) {
       World& world = *worlds_[w];
-      world.seed = seed + static_cast<std::uint64_t>(w);
+      world.seed = WorldSeed(seed, w);
       world.episode_index = 0;
       ResetWorld(world);
       const std::size_t c = static_cast<std::size_t>(config_.num_agents);

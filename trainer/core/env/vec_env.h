@@ -14,8 +14,9 @@
 //   5. rewards on the configured path, collisions, terminations (crash, bounds, target lost),
 //      truncation at the episode length; metrics from the estimator's view;
 //   6. observations (eq. 6, optional AoI, optional frame stacking) and the critic's global state.
-// Finished worlds reset automatically (see env_interface.h). Per-world seed = seed + index, so
-// results do not depend on the number of threads. Step neither allocates, throws nor logs.
+// Finished worlds reset automatically (see env_interface.h). Each world has its own seed
+// (WorldSeed), so results do not depend on the number of threads. Step neither allocates,
+// throws nor logs.
 #pragma once
 
 #include <array>
@@ -53,6 +54,13 @@ struct StepMetrics {
 
 class StateWriter;
 class StateReader;
+
+
+// The seed of world `world` after Reset(seed). Seed s owns the 2^32 world seeds from
+// (s - 1) * 2^32 + 1 on, so the worlds of two seeds below 2^32 never coincide (seed 2 gives
+// a new set of episodes, not seed 1's shifted by one world), and seed 1 keeps the world seeds
+// 1, 2, 3, ... of the earlier seed + index rule that the recorded results were produced with.
+std::uint64_t WorldSeed(std::uint64_t seed, int world);
 
 class VectorEnv final : public VecEnv {
  public:
