@@ -53,15 +53,15 @@ TEST(VectorEnv, SameSeedSameTrajectoriesForAnyThreadCount) {
   EXPECT_NE(a.obs, d.obs);
 }
 
-TEST(VectorEnv, WorldSeedIsSeedPlusIndex) {
-  // World 1 of an env seeded 10 starts like world 0 of an env seeded 11.
+TEST(VectorEnv, WorldDependsOnSeedAndIndexOnly) {
+  // World 1 of a 2-world env seeded 10 starts like world 1 of a 3-world env on 2 threads.
   const EnvConfig cfg = FullDifficulty();
-  VectorEnv both(cfg, 2, 1), one(cfg, 1, 1);
-  Buffers bb(both), b1(one);
-  both.Reset(10, bb.obs.data(), bb.state.data());
-  one.Reset(11, b1.obs.data(), b1.state.data());
-  const int o = one.obs_dim() * cfg.num_agents;
-  for (int k = 0; k < o; ++k) ASSERT_EQ(bb.obs[o + k], b1.obs[k]) << k;
+  VectorEnv two(cfg, 2, 1), three(cfg, 3, 2);
+  Buffers b2(two), b3(three);
+  two.Reset(10, b2.obs.data(), b2.state.data());
+  three.Reset(10, b3.obs.data(), b3.state.data());
+  const int o = two.obs_dim() * cfg.num_agents;
+  for (int k = 0; k < o; ++k) ASSERT_EQ(b2.obs[o + k], b3.obs[o + k]) << k;
 }
 
 // AoI in the observation equals receive time - generation time. With a deterministic channel
