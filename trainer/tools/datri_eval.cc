@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
               << r.step.mean_target_distance_m << "," << ToString(r.step.end);
         // An episode's last row has no positions (the world was reset): empty cells, not zeros.
         const auto position = [&trace, &r](const Eigen::Vector3d& p) {
-          if (r.has_truth)
+          if (r.step.end == EndReason::kNone)
             trace << "," << p.x() << "," << p.y() << "," << p.z();
           else
             trace << ",,,";

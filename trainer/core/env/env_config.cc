@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "agents/core/base/yaml_override.h"
 #include "agents/core/base/config_error.h"
+#include "agents/core/base/yaml_override.h"
 #include "agents/core/base/yaml_util.h"
 #include "agents/core/observation.h"
 

@@ -84,7 +84,6 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
           row.step = m;
           row.t_s = m.step * env.config().dt_s;
           if (m.end == EndReason::kNone) {
-            row.has_truth = true;
             row.p_WT = env.TargetTruth(e).p_W;
             for (int i = 0; i < c; ++i) row.p_agents[i] = env.AgentTruth(e, i).p_W;
           }

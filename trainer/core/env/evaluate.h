@@ -61,8 +61,7 @@ struct TraceRow {
   StepMetrics step;
   double t_s = 0.0;
   // Truth after the step; the environment resets a world in the step that ends its episode, so
-  // an episode's last row has none (has_truth false, positions zero).
-  bool has_truth = false;
+  // an episode's last row (step.end != kNone) has none and keeps the zeros.
   Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, agents::kMaxAgents> p_agents = [] {
     std::array<Eigen::Vector3d, agents::kMaxAgents> p;  // Eigen leaves a vector uninitialised
