@@ -35,6 +35,7 @@ void VisitFields(TrainConfig& c, F&& f) {
   f("critic_width", c.critic_width);
   f("critic_layers", c.critic_layers);
   f("init_log_std", c.init_log_std);
+  f("max_log_std", c.max_log_std);
   f("orthogonal_init", c.orthogonal_init);
   f("rollout_length", c.rollout_length);
   f("sequence_length", c.sequence_length);
@@ -80,6 +81,11 @@ void Validate(const TrainConfig& c, std::string_view path) {
   CheckRange(F("critic_width"), c.critic_width, 1, 4096);
   CheckRange(F("critic_layers"), c.critic_layers, 1, 8);
   CheckRange(F("init_log_std"), c.init_log_std, -5.0, 2.0);
+  CheckRange(F("max_log_std"), c.max_log_std, -5.0, 5.0);
+  if (c.init_log_std > c.max_log_std)
+    throw ConfigError(F("init_log_std"), "value " + std::to_string(c.init_log_std) +
+                                             " exceeds max_log_std " +
+                                             std::to_string(c.max_log_std));
   CheckRange(F("rollout_length"), c.rollout_length, 1, 100000);
   CheckRange(F("sequence_length"), c.sequence_length, 1, c.rollout_length);
   if (c.rollout_length % c.sequence_length != 0)

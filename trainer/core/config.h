@@ -31,6 +31,12 @@ struct TrainConfig {
   int critic_width = 128;        // critic MLP width [1, 4096]
   int critic_layers = 2;         // critic MLP hidden layers [1, 8]
   double init_log_std = -0.5;    // initial log standard deviation of the action noise [-5, 2]
+  // Upper bound of the log standard deviation, kept by projection (after every actor step and
+  // whenever weights are loaded). Actions are clipped to [-1, 1], so a wider Gaussian costs the
+  // surrogate almost nothing while the entropy bonus keeps rewarding it: unbounded, the noise
+  // grows until the rollouts are bang-bang and no longer resemble the mean action that is
+  // evaluated and deployed. The default, 5 (std 148), leaves it unbounded in practice. [-5, 5]
+  double max_log_std = 5.0;
   bool orthogonal_init = true;   // orthogonal weights, zero biases (else torch defaults)
 
   // --- rollout ---

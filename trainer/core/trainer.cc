@@ -282,6 +282,7 @@ struct Trainer::Impl {
     actor->to(device);
     critic->to(device);
     H = actor->recurrent ? actor->hidden : 0;
+    BoundLogStd();
     actor_opt = std::make_unique<torch::optim::Adam>(
         actor->parameters(), torch::optim::AdamOptions(cfg.actor_lr).eps(cfg.adam_eps));
     critic_opt = std::make_unique<torch::optim::Adam>(
@@ -324,6 +325,12 @@ struct Trainer::Impl {
                               " needs an environment with an expert (VecEnv::ExpertActions); "
                               "this one has none, use 0");
     }
+  }
+
+  // Projection onto log_std <= max_log_std (TrainConfig::max_log_std says why).
+  void BoundLogStd() {
+    torch::NoGradGuard guard;
+    actor->log_std.clamp_max_(cfg.max_log_std);
   }
 
   void ResetEnvs(std::uint64_t seed) {
@@ -609,6 +616,7 @@ struct Trainer::Impl {
           bc.backward();
           torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
           actor_opt->step();
+          BoundLogStd();
           pl += bc.item<double>();
           ent += entropy.item<double>();
           ++count;
@@ -638,6 +646,7 @@ struct Trainer::Impl {
         actor_loss.backward();
         torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
         actor_opt->step();
+        BoundLogStd();
 
         pl += s.loss.item<double>();
         ent += entropy.item<double>();
@@ -971,6 +980,7 @@ struct Trainer::Impl {
     } else if (!f.obs_mean.empty()) {
       fail("has observation normalisation but the trainer's normalize_observations is off");
     }
+    BoundLogStd();
     updates = f.policy_version;
   }
 
@@ -1068,6 +1078,7 @@ struct Trainer::Impl {
     critic->to(device);
     actor_opt->load(ao_ar);
     critic_opt->load(co_ar);
+    BoundLogStd();  // a resumed run may bound the noise more tightly than the saved one did
     global_step = static_cast<std::int64_t>(cnt[1]);
     updates = static_cast<std::int64_t>(cnt[2]);
     // InputArchive::read set_()s into a defined tensor: read each key into a fresh one.

@@ -61,6 +61,14 @@ TEST(TrainConfig, ValidationNamesTheField) {
   c = TrainConfig{};
   c.imitation_expert_mix = 1.5;
   EXPECT_EQ(FieldOf(c), "trainer.imitation_expert_mix");
+  c = TrainConfig{};
+  c.max_log_std = 6.0;
+  EXPECT_EQ(FieldOf(c), "trainer.max_log_std");
+  c = TrainConfig{};
+  c.max_log_std = -1.0;  // below the default init_log_std of -0.5
+  EXPECT_EQ(FieldOf(c), "trainer.init_log_std");
+  c.init_log_std = -1.0;
+  EXPECT_EQ(FieldOf(c), "");
 }
 
 TEST(TrainConfig, YamlLoadingRejectsUnknownKeysAndWrongTypes) {

@@ -86,5 +86,65 @@ TEST(Ppo, ChunkedBpttReproducesRolloutLogProbs) {
   }
 }
 
+std::vector<float> LogStdOf(const Trainer& t) { return t.MakePolicyFile().Tensor("log_std").data; }
+
+TrainConfig EntropyDrivenConfig() {
+  TrainConfig c;
+  c.seed = 5;
+  c.num_threads = 1;
+  c.rollout_length = 32;
+  c.sequence_length = 16;
+  c.num_epochs = 2;
+  c.entropy_coef = 1.0;  // dominates the surrogate: every step widens the noise
+  c.actor_lr = 0.01;
+  c.init_log_std = -1.0;
+  return c;
+}
+
+// With an entropy bonus pushing the noise up, the unbounded run's log-std climbs past the
+// bound while the bounded run sits exactly at it (a projection, not a penalty).
+TEST(Ppo, LogStdBoundHoldsAgainstTheEntropyBonus) {
+  ToyEnvConfig ec;
+  ec.num_envs = 2;
+  ToyPointMassEnv env_free(ec), env_bound(ec);
+  TrainConfig free = EntropyDrivenConfig();
+  TrainConfig bound = free;
+  bound.max_log_std = -0.9;
+  Trainer tf(free, env_free), tb(bound, env_bound);
+  for (int u = 0; u < 5; ++u) {
+    tf.RunUpdate();
+    tb.RunUpdate();
+  }
+  for (float v : LogStdOf(tf)) EXPECT_GT(v, -0.9 + 0.05);
+  for (float v : LogStdOf(tb)) EXPECT_FLOAT_EQ(v, -0.9f);
+}
+
+// Weights loaded from a policy of wider noise are projected onto the bound, and the bound does
+// not freeze the parameter: without the entropy bonus PPO still moves it below the bound.
+TEST(Ppo, LogStdBoundAppliesToLoadedWeights) {
+  ToyEnvConfig ec;
+  ec.num_envs = 2;
+  ToyPointMassEnv env_a(ec), env_b(ec);
+  TrainConfig wide = EntropyDrivenConfig();
+  wide.init_log_std = 1.0;
+  Trainer ta(wide, env_a);
+  const agents::PolicyFile f = ta.MakePolicyFile();
+  TrainConfig narrow = EntropyDrivenConfig();
+  narrow.max_log_std = -1.0;
+  narrow.entropy_coef = 0.0;
+  Trainer tb(narrow, env_b);
+  tb.LoadActor(f);
+  for (float v : LogStdOf(tb)) EXPECT_FLOAT_EQ(v, -1.0f);
+  bool moved_below = false;
+  for (int u = 0; u < 5 && !moved_below; ++u) {
+    tb.RunUpdate();
+    for (float v : LogStdOf(tb)) {
+      EXPECT_LE(v, -1.0f);
+      moved_below = moved_below || v < -1.0f - 1e-4f;
+    }
+  }
+  EXPECT_TRUE(moved_below);
+}
+
 }  // namespace
 }  // namespace datri::trainer
