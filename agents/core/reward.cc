@@ -28,6 +28,11 @@ RewardTerms ComputeReward(const AgentView& view, int close_teammates, const Acti
     jerk += d * d;
   }
   r.act = -(c.w_action * mag + c.w_jerk * jerk) / kActionDim;
+  if (c.s_standoff > 0.0 && view.tri.valid && view.ego.has_data) {
+    const Eigen::Vector3d p_ego(e.p_W[0], e.p_W[1], e.p_W[2]);
+    const double range = (p_ego - view.tri.p_WT).norm();
+    r.standoff = -c.s_standoff * dt * std::max(0.0, 1.0 - range / c.d_standoff_m);
+  }
   return r;
 }
 

@@ -5,6 +5,8 @@
 //            agent's own (held) detection is invalid
 //   r_coll = -s_coll * dt * #{j != i : |p_i - p_j| < d_min}   (true positions)
 //   r_act  = -w_action mean(a^2) - w_jerk mean((a - a_prev)^2)
+//   r_standoff = -s_standoff * dt * max(0, 1 - |p_ego - X_hat| / d_standoff)   if the estimate
+//            exists (an extension, off by default; RewardConfig::s_standoff)
 // The view is the perception path (noisy delayed records: what the agent observes) or the
 // privileged path (clean delayed records, same delays); the caller chooses (RewardConfig::path).
 // w_tri is the curriculum weight of the triangulation term. Allocation-free.
@@ -22,7 +24,8 @@ struct RewardTerms {
   double img = 0.0;
   double coll = 0.0;
   double act = 0.0;
-  double total() const { return tri + img + coll + act; }
+  double standoff = 0.0;
+  double total() const { return tri + img + coll + act + standoff; }
 };
 
 RewardTerms ComputeReward(const AgentView& reward_view, int close_teammates, const Action& action,

@@ -38,6 +38,8 @@ void Validate(const RewardConfig& c) {
   CheckRange("reward.w_action", c.w_action, 0.0, 1e6);
   CheckRange("reward.w_jerk", c.w_jerk, 0.0, 1e6);
   CheckRange("reward.terminal_penalty", c.terminal_penalty, 0.0, 1e6);
+  CheckRange("reward.s_standoff", c.s_standoff, 0.0, 1e6);
+  CheckAbove("reward.d_standoff_m", c.d_standoff_m, 0.0);
 }
 
 ObservationConfig LoadObservationConfig(const YAML::Node& node, std::string_view path) {
@@ -62,7 +64,7 @@ RewardConfig LoadRewardConfig(const YAML::Node& node, std::string_view path) {
   RejectUnknownKeys(node, path,
                     {"path", "s_tri", "tri_floor_m", "s_ctr", "lambda_ctr", "s_sz", "lambda_sz",
                      "box_ref_px", "s_coll", "d_min_m", "w_action", "w_jerk",
-                     "terminal_penalty"});
+                     "terminal_penalty", "s_standoff", "d_standoff_m"});
   if (node) {
     std::string p = std::string(ToString(c.path));
     ReadField(node, "path", path, p);
@@ -79,6 +81,8 @@ RewardConfig LoadRewardConfig(const YAML::Node& node, std::string_view path) {
     ReadField(node, "w_action", path, c.w_action);
     ReadField(node, "w_jerk", path, c.w_jerk);
     ReadField(node, "terminal_penalty", path, c.terminal_penalty);
+    ReadField(node, "s_standoff", path, c.s_standoff);
+    ReadField(node, "d_standoff_m", path, c.d_standoff_m);
   }
   Validate(c);
   return c;

@@ -39,6 +39,12 @@ struct RewardConfig {
   double w_action = 0.01;      // action magnitude penalty weight (on mean a^2), >= 0
   double w_jerk = 0.02;        // jerk penalty weight (on mean (a - a_prev)^2), >= 0
   double terminal_penalty = 5.0;  // reward -terminal_penalty on a terminal failure, >= 0
+  // Target standoff (not in the paper; 0 = off): r_standoff = -s_standoff dt max(0, 1 - d / d_standoff)
+  // with d the range from the agent's own record to the view's triangulated estimate (both from
+  // the reward path, so a perception-consistent reward stays perception-consistent). r_tri grows
+  // as an agent closes in and nothing else in eqs. 15-18 keeps it off the target itself.
+  double s_standoff = 0.0;     // weight, per second at zero range, >= 0
+  double d_standoff_m = 20.0;  // range where the penalty starts, m, > 0
 };
 
 void Validate(const ObservationConfig& c);

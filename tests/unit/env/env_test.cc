@@ -284,6 +284,14 @@ TEST(VectorEnv, RejectsInvalidConfigurationNamingTheField) {
     EXPECT_EQ(e.field(), "reward.path");
   }
   try {
+    LoadEnvConfig(YAML::Load("reward: {s_standoff: 30, d_standoff_m: 0}"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "reward.d_standoff_m");
+  }
+  EXPECT_EQ(LoadEnvConfig(YAML::Load("reward: {s_standoff: 30, d_standoff_m: 15}")).reward.s_standoff,
+            30.0);
+  try {
     LoadEnvConfig(YAML::Load("channel: {inter_agent: {loss: {model: bernoulli, drop_prob: 2}}}"));
     FAIL();
   } catch (const ConfigError& e) {

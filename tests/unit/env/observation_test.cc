@@ -136,5 +136,30 @@ TEST(Reward, TermsMatchTheEquations) {
   EXPECT_DOUBLE_EQ(ComputeReward(v, 0, a, prev, c, cam, 1.0 / 30.0, 1.0).tri, 0.0);
 }
 
+// The standoff term by hand: the ego record is at (10, -20, 30); an estimate 3-4-0 from it is
+// 5 m away, so with d_standoff 20 m the ramp is 1 - 5/20 = 0.75. It is off by default, zero
+// beyond d_standoff and without an estimate.
+TEST(Reward, StandoffRampsInBelowTheStandoffRange) {
+  AgentView v = HandView();
+  v.tri.valid = true;
+  v.tri.sqrt_trace = 2.0;
+  v.tri.p_WT = Eigen::Vector3d(13, -16, 30);
+  RewardConfig c;
+  CameraConfig cam;
+  Action a{}, prev{};
+  const double dt = 1.0 / 30.0;
+  EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).standoff, 0.0);
+  c.s_standoff = 60.0;
+  c.d_standoff_m = 20.0;
+  const RewardTerms r = ComputeReward(v, 0, a, prev, c, cam, dt, 1.0);
+  EXPECT_NEAR(r.standoff, -60.0 * dt * 0.75, 1e-12);
+  EXPECT_NEAR(r.total(), r.tri + r.img + r.coll + r.act - 1.5, 1e-12);
+  v.tri.p_WT = Eigen::Vector3d(10, 5, 30);  // 25 m away
+  EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).standoff, 0.0);
+  v.tri.p_WT = Eigen::Vector3d(13, -16, 30);
+  v.tri.valid = false;
+  EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).standoff, 0.0);
+}
+
 }  // namespace
 }  // namespace datri::agents
