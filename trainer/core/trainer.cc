@@ -282,7 +282,6 @@ struct Trainer::Impl {
     actor->to(device);
     critic->to(device);
     H = actor->recurrent ? actor->hidden : 0;
-    BoundLogStd();
     actor_opt = std::make_unique<torch::optim::Adam>(
         actor->parameters(), torch::optim::AdamOptions(cfg.actor_lr).eps(cfg.adam_eps));
     critic_opt = std::make_unique<torch::optim::Adam>(
@@ -331,6 +330,13 @@ struct Trainer::Impl {
   void BoundLogStd() {
     torch::NoGradGuard guard;
     actor->log_std.clamp_max_(cfg.max_log_std);
+  }
+
+  // One optimiser step of the actor from its accumulated gradients, staying inside the bound.
+  void StepActor() {
+    torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
+    actor_opt->step();
+    BoundLogStd();
   }
 
   void ResetEnvs(std::uint64_t seed) {
@@ -614,9 +620,7 @@ struct Trainer::Impl {
           const torch::Tensor bc = MaskedMean(ImitationError(mean, act.index_select(1, idx)), mask);
           actor_opt->zero_grad();
           bc.backward();
-          torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
-          actor_opt->step();
-          BoundLogStd();
+          StepActor();
           pl += bc.item<double>();
           ent += entropy.item<double>();
           ++count;
@@ -644,9 +648,7 @@ struct Trainer::Impl {
         const torch::Tensor actor_loss = s.loss - cfg.entropy_coef * entropy;
         actor_opt->zero_grad();
         actor_loss.backward();
-        torch::nn::utils::clip_grad_norm_(actor->parameters(), cfg.max_grad_norm);
-        actor_opt->step();
-        BoundLogStd();
+        StepActor();
 
         pl += s.loss.item<double>();
         ent += entropy.item<double>();

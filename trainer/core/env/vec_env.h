@@ -55,7 +55,6 @@ struct StepMetrics {
 class StateWriter;
 class StateReader;
 
-
 // The seed of world `world` after Reset(seed). Seed s owns the 2^32 world seeds from
 // (s - 1) * 2^32 + 1 on, so the worlds of two seeds below 2^32 never coincide (seed 2 gives
 // a new set of episodes, not seed 1's shifted by one world), and seed 1 keeps the world seeds
