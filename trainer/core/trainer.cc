@@ -52,6 +52,8 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093453;
 constexpr int kCheckpointFormat = 1;
+// Sample count given to the observation statistics of a loaded policy file (LoadActorFile).
+constexpr double kLoadedObservationCount = 1e6;
 
 torch::Tensor Activate(const torch::Tensor& x, bool relu) {
   return relu ? torch::relu(x) : torch::tanh(x);
@@ -377,7 +379,8 @@ struct Trainer::Impl {
     for (int t = 0; t < T; ++t) {
       float* obs_n = &buf_obs[static_cast<std::size_t>(t) * B * O];
       float* state_n = &buf_state[static_cast<std::size_t>(t) * B * S];
-      if (cfg.normalize_observations) obs_rms.Update(cur_obs.data(), B);
+      // A critic warm-up leaves the actor's behaviour as it was, its input scaling included.
+      if (cfg.normalize_observations && !InCriticWarmup()) obs_rms.Update(cur_obs.data(), B);
       if (cfg.normalize_states) state_rms.Update(cur_state.data(), B);
       NormalizeInto(obs_rms, cfg.normalize_observations, cur_obs.data(), obs_n, B);
       NormalizeInto(state_rms, cfg.normalize_states, cur_state.data(), state_n, B);
@@ -971,7 +974,10 @@ struct Trainer::Impl {
     }
     if (cfg.normalize_observations) {
       std::vector<double> ser(static_cast<std::size_t>(1 + 2 * O));
-      ser[0] = 1.0;
+      // The file keeps no sample count. With a count of one, the first rollout of a fine-tuning
+      // run (every world at its first step) would replace the statistics the actor was trained
+      // with; this weight lets them move over some thirty updates of 256 worlds instead.
+      ser[0] = kLoadedObservationCount;
       for (int i = 0; i < O; ++i) {
         const double mu = f.obs_mean.empty() ? 0.0 : f.obs_mean[i];
         const double sd = f.obs_mean.empty() ? 1.0 : f.obs_std[i];

@@ -19,6 +19,7 @@
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_override.h"
+#include "agents/core/policy_file.h"
 #include "trainer/core/env/vec_env.h"
 #include "trainer/core/trainer.h"
 #include "trainer/tools/train_run.h"
@@ -35,6 +36,7 @@ struct Args {
   std::string config;
   std::string out = "runs/train";
   std::string resume;
+  std::string init_policy;
   std::vector<std::string> overrides;  // --set KEY=VALUE
   int envs = -1;
   int threads = -1;
@@ -150,6 +152,16 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
     append = fs::exists(curve_path);
     spdlog::info("resumed from {} at update {}, global step {}", a.resume, trainer.num_updates(),
                  trainer.global_step() / N);
+  } else if (!a.init_policy.empty()) {
+    trainer.LoadActor(datri::agents::ReadPolicyFile(a.init_policy));
+    spdlog::info("actor and observation statistics from {} (version {}); a fresh critic{}",
+                 a.init_policy, trainer.num_updates(),
+                 tf.trainer.critic_warmup_updates > 0
+                     ? fmt::format(", fitted alone for {} updates", tf.trainer.critic_warmup_updates)
+                     : std::string());
+    if (tf.trainer.critic_warmup_updates == 0)
+      spdlog::warn("--init-policy without trainer.critic_warmup_updates: the first actor steps "
+                   "use a fresh critic's advantages");
   }
   std::ofstream curve(curve_path, append ? std::ios::app : std::ios::trunc);
   if (!curve) throw std::runtime_error("cannot write " + curve_path);
@@ -283,6 +295,12 @@ int main(int argc, char** argv) {
                  "train.yaml in the run directory records the result)");
   app.add_option("--resume", a.resume, "continue from this checkpoint (same config)")
       ->check(CLI::ExistingFile);
+  app.add_option("--init-policy", a.init_policy,
+                 "start the actor (and observation statistics) from this policy file, with a "
+                 "fresh critic and optimiser at global step 0: fine-tuning a trained policy. The "
+                 "curriculum restarts too, so pin it (--set env.curriculum.pinned_level=1), and "
+                 "fit the critic first (--set trainer.critic_warmup_updates=N)")
+      ->check(CLI::ExistingFile)->excludes("--resume");
   app.add_option("--envs", a.envs, "parallel worlds (default: run.envs, 1024)")
       ->check(CLI::Range(1, 65536));
   app.add_option("--threads", a.threads, "threads stepping the worlds (0: one per core; default "

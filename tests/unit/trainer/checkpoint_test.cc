@@ -115,5 +115,39 @@ TEST(Checkpoint, ResumeReproducesTheUninterruptedRun) {
   std::filesystem::remove(path);
 }
 
+// Fine-tuning from a policy file (datri-train --init-policy): the critic warm-up keeps the file's
+// observation statistics exactly (the actor's input scaling is part of its behaviour), and PPO
+// afterwards moves them only slowly: the file's statistics weigh as a long run's, not as one
+// sample that the first rollout would replace with the toy world's (mean about 0, std about 1).
+TEST(Checkpoint, LoadedObservationStatisticsSurviveTheWarmup) {
+  ToyPointMassEnv env_a(SmallEnv()), env_b(SmallEnv());
+  agents::PolicyFile f = Trainer(SmallConfig(), env_a).MakePolicyFile();
+  for (std::size_t i = 0; i < f.obs_mean.size(); ++i) {
+    f.obs_mean[i] = 3.0f + static_cast<float>(i);
+    f.obs_std[i] = 5.0f;
+  }
+  TrainConfig c = SmallConfig();
+  c.critic_warmup_updates = 2;
+  Trainer t(c, env_b);
+  t.LoadActor(f);
+  for (int u = 0; u < 2; ++u) {
+    ASSERT_TRUE(t.RunUpdate().critic_only);
+    const agents::PolicyFile g = t.MakePolicyFile();
+    for (std::size_t i = 0; i < f.obs_mean.size(); ++i) {
+      EXPECT_FLOAT_EQ(g.obs_mean[i], f.obs_mean[i]) << i;
+      EXPECT_NEAR(g.obs_std[i], f.obs_std[i], 1e-5) << i;
+    }
+  }
+  ASSERT_FALSE(t.RunUpdate().critic_only);
+  const agents::PolicyFile g = t.MakePolicyFile();
+  bool moved = false;
+  for (std::size_t i = 0; i < f.obs_mean.size(); ++i) {
+    moved = moved || g.obs_mean[i] != f.obs_mean[i];
+    EXPECT_NEAR(g.obs_mean[i], f.obs_mean[i], 0.05) << i;
+    EXPECT_NEAR(g.obs_std[i], f.obs_std[i], 0.05) << i;
+  }
+  EXPECT_TRUE(moved);
+}
+
 }  // namespace
 }  // namespace datri::trainer

@@ -3,9 +3,13 @@
 # resumed run continues the counters of the checkpoint (update 3, 4 and global steps 48, 64
 # appended to the same curves.csv, as an uninterrupted 4-update run writes them), re-exports the
 # policy, and a bad run file is rejected with the field named. A run with --set trains exactly as
-# the run file edited by hand, and a misspelt --set key is rejected with its path.
+# the run file edited by hand, and a misspelt --set key is rejected with its path. --init-policy
+# starts the actor from a policy file: after critic-only updates the exported actor evaluates
+# exactly as the file it started from (datri-eval, same seed); it cannot be combined with
+# --resume, and a file of another shape is rejected with the reason.
 set -euo pipefail
 train="$1"
+eval_tool="$(dirname "$train")/datri-eval"
 dir="$(mktemp -d)"
 trap 'rm -rf "$dir"' EXIT
 export OPENBLAS_NUM_THREADS=1
@@ -50,4 +54,25 @@ grep -q -- "--set env.episode_s=2.0" "$dir/e/train.yaml" || { echo "train.yaml l
 if "$train" --config "$dir/run.yaml" --set env.spawn.max_pointing_eror_deg=90 --out "$dir/f" \
   > "$dir/f.log" 2>&1; then echo "misspelt --set accepted"; exit 1; fi
 grep -q "env.spawn.max_pointing_eror_deg" "$dir/f.log" || { cat "$dir/f.log"; exit 1; }
+# --init-policy: two critic-only updates leave the actor as the file had it.
+"$train" --config "$dir/run.yaml" --out "$dir/g" --steps 32 --init-policy "$dir/b/policy.datri" \
+  --set trainer.critic_warmup_updates=2 --no-tty > "$dir/g.log" 2>&1 || { cat "$dir/g.log"; exit 1; }
+grep -q "fresh critic" "$dir/g.log" || { cat "$dir/g.log"; exit 1; }
+[[ "$(sed -n 2p "$dir/g/curves.csv" | cut -d, -f1-2)" == "5,16" ]] || {
+  echo "init-policy run does not continue the file's version at global step 0:"; cat "$dir/g/curves.csv"; exit 1; }
+for p in b g; do
+  "$eval_tool" --config "$dir/b/env.yaml" --policy "$dir/$p/policy.datri" --name same \
+    --episodes 4 --envs 2 --threads 1 --seed 3 -q --json "$dir/$p.json" > /dev/null
+done
+cmp -s "$dir/b.json" "$dir/g.json" || { echo "critic-only updates changed the actor"; diff "$dir/b.json" "$dir/g.json"; exit 1; }
+# Without the warm-up the actor moves (the check above can fail).
+"$train" --config "$dir/run.yaml" --out "$dir/h" --steps 32 --init-policy "$dir/b/policy.datri" \
+  --no-tty > "$dir/h.log" 2>&1 || { cat "$dir/h.log"; exit 1; }
+cmp -s "$dir/b/policy.datri" "$dir/h/policy.datri" && { echo "PPO did not move the actor"; exit 1; }
+if "$train" --config "$dir/run.yaml" --out "$dir/i" --steps 16 --init-policy "$dir/b/policy.datri" \
+  --resume "$dir/a/checkpoint.pt" > "$dir/i.log" 2>&1; then echo "--init-policy with --resume accepted"; exit 1; fi
+grep -q "excludes" "$dir/i.log" || { cat "$dir/i.log"; exit 1; }
+if "$train" --config "$dir/run.yaml" --set trainer.gru_hidden=32 --out "$dir/j" --steps 16 \
+  --init-policy "$dir/b/policy.datri" > "$dir/j.log" 2>&1; then echo "wrong-shape policy accepted"; exit 1; fi
+grep -q "hidden_size differs" "$dir/j.log" || { cat "$dir/j.log"; exit 1; }
 echo "ok"
