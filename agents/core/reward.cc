@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#include "agents/core/frames.h"
 
 namespace datri::agents {
 
@@ -28,10 +31,13 @@ RewardTerms ComputeReward(const AgentView& view, int close_teammates, const Acti
     jerk += d * d;
   }
   r.act = -(c.w_action * mag + c.w_jerk * jerk) / kActionDim;
-  if (c.s_standoff > 0.0 && view.tri.valid && view.ego.has_data) {
+  if ((c.s_standoff > 0.0 || c.s_elevation > 0.0) && view.tri.valid && view.ego.has_data) {
     const Eigen::Vector3d p_ego(e.p_W[0], e.p_W[1], e.p_W[2]);
-    const double range = (p_ego - view.tri.p_WT).norm();
-    r.standoff = -c.s_standoff * dt * std::max(0.0, 1.0 - range / c.d_standoff_m);
+    const Eigen::Vector3d to_target = view.tri.p_WT - p_ego;
+    r.standoff = -c.s_standoff * dt * std::max(0.0, 1.0 - to_target.norm() / c.d_standoff_m);
+    const double elevation = std::atan2(to_target.z(), to_target.head<2>().norm());
+    const double limit = DegToRad(c.elevation_limit_deg);
+    r.elevation = -c.s_elevation * dt * std::max(0.0, (elevation - limit) / (std::numbers::pi / 2 - limit));
   }
   return r;
 }

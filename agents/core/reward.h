@@ -7,6 +7,8 @@
 //   r_act  = -w_action mean(a^2) - w_jerk mean((a - a_prev)^2)
 //   r_standoff = -s_standoff * dt * max(0, 1 - |p_ego - X_hat| / d_standoff)   if the estimate
 //            exists (an extension, off by default; RewardConfig::s_standoff)
+//   r_elevation = -s_elevation * dt * max(0, (e - e_lim) / (90 deg - e_lim)), e the elevation of
+//            X_hat above p_ego, if the estimate exists (an extension, off by default)
 // The view is the perception path (noisy delayed records: what the agent observes) or the
 // privileged path (clean delayed records, same delays); the caller chooses (RewardConfig::path).
 // w_tri is the curriculum weight of the triangulation term. Allocation-free.
@@ -25,7 +27,8 @@ struct RewardTerms {
   double coll = 0.0;
   double act = 0.0;
   double standoff = 0.0;
-  double total() const { return tri + img + coll + act + standoff; }
+  double elevation = 0.0;
+  double total() const { return tri + img + coll + act + standoff + elevation; }
 };
 
 RewardTerms ComputeReward(const AgentView& reward_view, int close_teammates, const Action& action,

@@ -40,6 +40,8 @@ void Validate(const RewardConfig& c) {
   CheckRange("reward.terminal_penalty", c.terminal_penalty, 0.0, 1e6);
   CheckRange("reward.s_standoff", c.s_standoff, 0.0, 1e6);
   CheckAbove("reward.d_standoff_m", c.d_standoff_m, 0.0);
+  CheckRange("reward.s_elevation", c.s_elevation, 0.0, 1e6);
+  CheckRange("reward.elevation_limit_deg", c.elevation_limit_deg, 0.0, 89.0);
 }
 
 ObservationConfig LoadObservationConfig(const YAML::Node& node, std::string_view path) {
@@ -64,7 +66,8 @@ RewardConfig LoadRewardConfig(const YAML::Node& node, std::string_view path) {
   RejectUnknownKeys(node, path,
                     {"path", "s_tri", "tri_floor_m", "s_ctr", "lambda_ctr", "s_sz", "lambda_sz",
                      "box_ref_px", "s_coll", "d_min_m", "w_action", "w_jerk",
-                     "terminal_penalty", "s_standoff", "d_standoff_m"});
+                     "terminal_penalty", "s_standoff", "d_standoff_m",
+                     "s_elevation", "elevation_limit_deg"});
   if (node) {
     std::string p = std::string(ToString(c.path));
     ReadField(node, "path", path, p);
@@ -83,6 +86,8 @@ RewardConfig LoadRewardConfig(const YAML::Node& node, std::string_view path) {
     ReadField(node, "terminal_penalty", path, c.terminal_penalty);
     ReadField(node, "s_standoff", path, c.s_standoff);
     ReadField(node, "d_standoff_m", path, c.d_standoff_m);
+    ReadField(node, "s_elevation", path, c.s_elevation);
+    ReadField(node, "elevation_limit_deg", path, c.elevation_limit_deg);
   }
   Validate(c);
   return c;

@@ -45,6 +45,12 @@ struct RewardConfig {
   // as an agent closes in and nothing else in eqs. 15-18 keeps it off the target itself.
   double s_standoff = 0.0;     // weight, per second at zero range, >= 0
   double d_standoff_m = 20.0;  // range where the penalty starts, m, > 0
+  // Look-up limit (not in the paper; 0 = off): r_elevation = -s_elevation dt
+  // max(0, (e - e_lim) / (90 deg - e_lim)) with e the elevation of the estimate above the ego
+  // record (same records as the standoff). An agent flying under a high target runs its gimbal
+  // into the tilt stop and loses the target overhead; nothing else in the reward sees it coming.
+  double s_elevation = 0.0;          // weight, per second at 90 deg, >= 0
+  double elevation_limit_deg = 50.0; // elevation where the penalty starts, deg, [0, 90)
 };
 
 void Validate(const ObservationConfig& c);

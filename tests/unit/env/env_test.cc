@@ -292,6 +292,21 @@ TEST(VectorEnv, RejectsInvalidConfigurationNamingTheField) {
   EXPECT_EQ(LoadEnvConfig(YAML::Load("reward: {s_standoff: 30, d_standoff_m: 15}")).reward.s_standoff,
             30.0);
   try {
+    LoadEnvConfig(YAML::Load("reward: {s_elevation: 30, elevation_limit_deg: 90}"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "reward.elevation_limit_deg");
+  }
+  try {
+    LoadEnvConfig(YAML::Load("reward: {s_elevation: -1}"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "reward.s_elevation");
+  }
+  EXPECT_EQ(LoadEnvConfig(YAML::Load("reward: {s_elevation: 30, elevation_limit_deg: 55}"))
+                .reward.elevation_limit_deg,
+            55.0);
+  try {
     LoadEnvConfig(YAML::Load("channel: {inter_agent: {loss: {model: bernoulli, drop_prob: 2}}}"));
     FAIL();
   } catch (const ConfigError& e) {

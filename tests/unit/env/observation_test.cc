@@ -161,5 +161,35 @@ TEST(Reward, StandoffRampsInBelowTheStandoffRange) {
   EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).standoff, 0.0);
 }
 
+// The look-up term by hand from the same ego record (10, -20, 30): an estimate 3-4 across and
+// 5 up is at 45 deg elevation, so with the limit at 30 deg the ramp is (45 - 30) / (90 - 30) =
+// 0.25; straight overhead it is 1, level or below 0. Off by default and without an estimate.
+TEST(Reward, ElevationRampsInAboveTheLookUpLimit) {
+  AgentView v = HandView();
+  v.tri.valid = true;
+  v.tri.sqrt_trace = 2.0;
+  v.tri.p_WT = Eigen::Vector3d(13, -16, 35);
+  RewardConfig c;
+  CameraConfig cam;
+  Action a{}, prev{};
+  const double dt = 1.0 / 30.0;
+  EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).elevation, 0.0);
+  c.s_elevation = 12.0;
+  c.elevation_limit_deg = 30.0;
+  RewardTerms r = ComputeReward(v, 0, a, prev, c, cam, dt, 1.0);
+  EXPECT_NEAR(r.elevation, -12.0 * dt * 0.25, 1e-12);
+  EXPECT_EQ(r.standoff, 0.0);  // the standoff weight stays off
+  EXPECT_NEAR(r.total(), r.tri + r.img + r.coll + r.act - 0.1, 1e-12);
+  v.tri.p_WT = Eigen::Vector3d(10, -20, 80);  // overhead
+  EXPECT_NEAR(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).elevation, -12.0 * dt, 1e-12);
+  v.tri.p_WT = Eigen::Vector3d(13, -16, 30);  // level
+  EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).elevation, 0.0);
+  v.tri.p_WT = Eigen::Vector3d(10, -20, 0);  // straight below
+  EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).elevation, 0.0);
+  v.tri.p_WT = Eigen::Vector3d(10, -20, 80);
+  v.tri.valid = false;
+  EXPECT_EQ(ComputeReward(v, 0, a, prev, c, cam, dt, 1.0).elevation, 0.0);
+}
+
 }  // namespace
 }  // namespace datri::agents
