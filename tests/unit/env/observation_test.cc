@@ -136,14 +136,20 @@ TEST(Reward, TermsMatchTheEquations) {
   EXPECT_DOUBLE_EQ(ComputeReward(v, 0, a, prev, c, cam, 1.0 / 30.0, 1.0).tri, 0.0);
 }
 
+// HandView with a valid triangulated estimate at p_WT.
+AgentView ViewWithEstimate(const Eigen::Vector3d& p_WT) {
+  AgentView v = HandView();
+  v.tri.valid = true;
+  v.tri.sqrt_trace = 2.0;
+  v.tri.p_WT = p_WT;
+  return v;
+}
+
 // The standoff term by hand: the ego record is at (10, -20, 30); an estimate 3-4-0 from it is
 // 5 m away, so with d_standoff 20 m the ramp is 1 - 5/20 = 0.75. It is off by default, zero
 // beyond d_standoff and without an estimate.
 TEST(Reward, StandoffRampsInBelowTheStandoffRange) {
-  AgentView v = HandView();
-  v.tri.valid = true;
-  v.tri.sqrt_trace = 2.0;
-  v.tri.p_WT = Eigen::Vector3d(13, -16, 30);
+  AgentView v = ViewWithEstimate(Eigen::Vector3d(13, -16, 30));
   RewardConfig c;
   CameraConfig cam;
   Action a{}, prev{};
@@ -165,10 +171,7 @@ TEST(Reward, StandoffRampsInBelowTheStandoffRange) {
 // 5 up is at 45 deg elevation, so with the limit at 30 deg the ramp is (45 - 30) / (90 - 30) =
 // 0.25; straight overhead it is 1, level or below 0. Off by default and without an estimate.
 TEST(Reward, ElevationRampsInAboveTheLookUpLimit) {
-  AgentView v = HandView();
-  v.tri.valid = true;
-  v.tri.sqrt_trace = 2.0;
-  v.tri.p_WT = Eigen::Vector3d(13, -16, 35);
+  AgentView v = ViewWithEstimate(Eigen::Vector3d(13, -16, 35));
   RewardConfig c;
   CameraConfig cam;
   Action a{}, prev{};
