@@ -37,7 +37,8 @@ RewardTerms ComputeReward(const AgentView& view, int close_teammates, const Acti
     r.standoff = -c.s_standoff * dt * std::max(0.0, 1.0 - to_target.norm() / c.d_standoff_m);
     const double elevation = std::atan2(to_target.z(), to_target.head<2>().norm());
     const double limit = DegToRad(c.elevation_limit_deg);
-    r.elevation = -c.s_elevation * dt * std::max(0.0, (elevation - limit) / (std::numbers::pi / 2 - limit));
+    r.elevation =
+        -c.s_elevation * dt * std::max(0.0, (elevation - limit) / (std::numbers::pi / 2 - limit));
   }
   return r;
 }

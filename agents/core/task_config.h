@@ -50,7 +50,7 @@ struct RewardConfig {
   // record (same records as the standoff). An agent flying under a high target runs its gimbal
   // into the tilt stop and loses the target overhead; nothing else in the reward sees it coming.
   double s_elevation = 0.0;          // weight, per second at 90 deg, >= 0
-  double elevation_limit_deg = 50.0; // elevation where the penalty starts, deg, [0, 90)
+  double elevation_limit_deg = 50.0; // elevation where the penalty starts, deg, [0, 89]
 };
 
 void Validate(const ObservationConfig& c);

@@ -154,12 +154,11 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
                  trainer.global_step() / N);
   } else if (!a.init_policy.empty()) {
     trainer.LoadActor(datri::agents::ReadPolicyFile(a.init_policy));
+    const int warmup = tf.trainer.critic_warmup_updates;
     spdlog::info("actor and observation statistics from {} (version {}); a fresh critic{}",
                  a.init_policy, trainer.num_updates(),
-                 tf.trainer.critic_warmup_updates > 0
-                     ? fmt::format(", fitted alone for {} updates", tf.trainer.critic_warmup_updates)
-                     : std::string());
-    if (tf.trainer.critic_warmup_updates == 0)
+                 warmup > 0 ? fmt::format(", fitted alone for {} updates", warmup) : std::string());
+    if (warmup == 0)
       spdlog::warn("--init-policy without trainer.critic_warmup_updates: the first actor steps "
                    "use a fresh critic's advantages");
   }
