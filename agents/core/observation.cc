@@ -43,6 +43,34 @@ float* WriteDetection(const AgentRecord& r, const AgentConfig& agent, const Rewa
 
 }  // namespace
 
+bool MonocularEstimate(const HeldRecord& h, const AgentConfig& agent, Eigen::Vector3d* p_W) {
+  if (!h.has_data || !HasDetection(h.record) || h.record.box_px <= 0.0) return false;
+  const estimator::CameraObservation cam = CameraObservationFromRecord(h.record, agent.camera);
+  // The box side gives the depth along the optical axis (box = f * diameter / Z), so the point
+  // is the pixel's ray scaled to unit depth, not to unit length.
+  const double depth = cam.fx * agent.detection.target_diameter / h.record.box_px;
+  const Eigen::Vector3d ray_c((cam.uv.x() - cam.cx) / cam.fx, (cam.uv.y() - cam.cy) / cam.fy, 1.0);
+  *p_W = cam.p_WC + depth * (cam.R_WC * ray_c);
+  return true;
+}
+
+bool BestTargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p_W,
+                        bool* triangulated) {
+  if (triangulated) *triangulated = view.tri.valid;
+  if (view.tri.valid) {
+    *p_W = view.tri.p_WT;
+    return true;
+  }
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), q;
+  int n = 0;
+  if (MonocularEstimate(view.ego, agent, &q)) sum += q, ++n;
+  for (int m = 0; m < view.num_agents - 1; ++m)
+    if (MonocularEstimate(view.mates[m], agent, &q)) sum += q, ++n;
+  if (n == 0) return false;
+  *p_W = sum / n;
+  return true;
+}
+
 void TriangulateView(AgentView& view, const CameraConfig& camera,
                      const estimator::EstimatorConfig& estimator,
                      estimator::CovarianceModel model) {
@@ -65,9 +93,36 @@ std::vector<ObsBlock> FrameLayout(int num_agents, const ObservationConfig& confi
   blocks.push_back({"ego_detection", kDetDim});
   for (int m = 0; m < num_agents - 1; ++m)
     blocks.push_back({"mate" + std::to_string(m), kMateBaseDim + (config.use_aoi ? 1 : 0)});
-  blocks.push_back({"triangulation", kTriDim});
+  blocks.push_back(
+      {config.monocular_fallback ? "triangulation_or_monocular" : "triangulation", kTriDim});
   blocks.push_back({"prev_action", static_cast<int>(kActionDim)});
   return blocks;
+}
+
+std::vector<ObsBlock> ObservationLayout(int num_agents, const ObservationConfig& config) {
+  const std::vector<ObsBlock> frame = FrameLayout(num_agents, config);
+  if (config.stack_k <= 1) return frame;
+  std::vector<ObsBlock> blocks;
+  for (int k = 0; k < config.stack_k; ++k)
+    for (const auto& b : frame)
+      blocks.push_back({b.name + "@t-" + std::to_string(k * config.stack_skip), b.dim});
+  return blocks;
+}
+
+std::string PolicyLayoutMismatch(const std::vector<PolicyObsField>& recorded,
+                                 const std::vector<ObsBlock>& expected) {
+  if (recorded.empty()) return "";
+  auto describe = [](const auto& blocks, std::size_t k) {
+    return k < blocks.size() ? blocks[k].name + "[" + std::to_string(blocks[k].dim) + "]"
+                             : std::string("nothing");
+  };
+  for (std::size_t k = 0; k < std::max(recorded.size(), expected.size()); ++k) {
+    const std::string have = describe(recorded, k), want = describe(expected, k);
+    if (have != want)
+      return "observation block " + std::to_string(k) + " is " + have + " in the policy file, " +
+             want + " in this configuration";
+  }
+  return "";
 }
 
 int FrameDim(int num_agents, const ObservationConfig& config) {
@@ -119,6 +174,13 @@ void EncodeFrame(const AgentView& view, const AgentConfig& agent, const Observat
     *o++ = 1.0f;
     for (int k = 0; k < 3; ++k) *o++ = F((view.tri.p_WT[k] - e.p_W[k]) / L);
     *o++ = F(std::clamp(std::log10(std::max(view.tri.sqrt_trace, 1e-9)), -2.0, 2.0) / 2.0);
+  } else if (Eigen::Vector3d p_mono; config.monocular_fallback &&
+             BestTargetEstimate(view, agent, &p_mono)) {
+    // Flagged 0 and at the top of the uncertainty scale: a bearing and a box-size range, not a
+    // triangulation, but enough to turn the camera back to a target the agent has just lost.
+    *o++ = 0.0f;
+    for (int k = 0; k < 3; ++k) *o++ = F((p_mono[k] - e.p_W[k]) / L);
+    *o++ = 1.0f;
   } else {
     for (int k = 0; k < kTriDim; ++k) *o++ = 0.0f;
   }

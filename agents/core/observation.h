@@ -13,7 +13,9 @@
 //   mate_j         15/16 per teammate j (ids ascending, self skipped):
 //                       (p_j - p_i)/L (3), v_j/6 (3), cos/sin yaw_j, pan_j/pi, tilt_j/(pi/2),
 //                       zoom_j norm, detection of j (4), [AoI_j / aoi_scale, clipped] (if use_aoi)
-//   triangulation    5  valid, (p_est - p_i)/L (3), clip(log10(sqrt tr Sigma), -2, 2)/2
+//   triangulation    5  valid, (p_est - p_i)/L (3), clip(log10(sqrt tr Sigma), -2, 2)/2;
+//                       zeros without a triangulation, or with observation.monocular_fallback
+//                       the mean monocular estimate: 0, (p_mono - p_i)/L (3), 1 (zeros if none)
 //   prev_action      7
 // With C = 2 and AoI: 12 + 4 + 16 + 5 + 7 = 44 values. L = observation.position_scale_m.
 // Frame stacking (K frames, skip S) concatenates the frames of steps k, k-S, ..., k-(K-1)S,
@@ -26,6 +28,7 @@
 
 #include "agents/core/agent_state.h"
 #include "agents/core/config.h"
+#include "agents/core/policy_file.h"
 #include "agents/core/record.h"
 #include "agents/core/task_config.h"
 #include "estimator/core/config.h"
@@ -60,6 +63,16 @@ void TriangulateView(AgentView& view, const CameraConfig& camera,
                      const estimator::EstimatorConfig& estimator,
                      estimator::CovarianceModel model);
 
+// Target position from one held record's detection alone: on its pixel's ray, at the depth the
+// box side implies (Z = f * target_diameter / box). False without data or a detection.
+bool MonocularEstimate(const HeldRecord& h, const AgentConfig& agent, Eigen::Vector3d* p_W);
+
+// The best target position the view supports: its triangulation when valid, else the mean of
+// the monocular estimates of every held record with a detection. False when there is none.
+// `triangulated` (optional) tells which of the two it was.
+bool BestTargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p_W,
+                        bool* triangulated = nullptr);
+
 // Names and sizes of the blocks of one observation frame.
 struct ObsBlock {
   std::string name;
@@ -67,6 +80,14 @@ struct ObsBlock {
 };
 std::vector<ObsBlock> FrameLayout(int num_agents, const ObservationConfig& config);
 int FrameDim(int num_agents, const ObservationConfig& config);
+// The blocks of the whole observation: the frame's, once per stacked frame, named
+// "<block>@t-<steps>" when stacked. What a policy file records as its obs_layout.
+std::vector<ObsBlock> ObservationLayout(int num_agents, const ObservationConfig& config);
+// Empty when a policy file's recorded layout matches this one (or the file records none); else
+// which block differs, for an error message. Catches what the sizes alone cannot, such as a
+// policy trained with observation.monocular_fallback run without it.
+std::string PolicyLayoutMismatch(const std::vector<PolicyObsField>& recorded,
+                                 const std::vector<ObsBlock>& expected);
 int ObservationDim(int num_agents, const ObservationConfig& config);  // FrameDim * stack_k
 
 // Writes FrameDim floats. Allocation-free.

@@ -37,33 +37,6 @@ Eigen::Vector2d FormationVelocity(const AgentView& view, const Eigen::Vector3d& 
   return v;
 }
 
-// Monocular estimate from one record: along its detection ray, at the range the box implies
-// (range = f * diameter / box side).
-bool MonocularEstimate(const HeldRecord& h, const AgentConfig& agent, Eigen::Vector3d* p) {
-  if (!h.has_data || !HasDetection(h.record) || h.record.box_px <= 0.0) return false;
-  const estimator::CameraObservation cam = CameraObservationFromRecord(h.record, agent.camera);
-  const double range = cam.fx * agent.detection.target_diameter / h.record.box_px;
-  *p = cam.p_WC + range * estimator::RayDirectionWorld(cam);
-  return true;
-}
-
-// Best target position the agent can form: the triangulation, else the mean of the monocular
-// estimates of its own and its teammates' detections.
-bool TargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p) {
-  if (view.tri.valid) {
-    *p = view.tri.p_WT;
-    return true;
-  }
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), q;
-  int n = 0;
-  if (MonocularEstimate(view.ego, agent, &q)) sum += q, ++n;
-  for (int m = 0; m < view.num_agents - 1; ++m)
-    if (MonocularEstimate(view.mates[m], agent, &q)) sum += q, ++n;
-  if (n == 0) return false;
-  *p = sum / n;
-  return true;
-}
-
 }  // namespace
 
 Action ScriptedAction(const AgentView& view, const AgentConfig& agent, const RewardConfig& reward,
@@ -76,7 +49,7 @@ Action ScriptedAction(const AgentView& view, const AgentConfig& agent, const Rew
   // Gimbal and zoom: centre the box, keep its size near the reference; without a detection,
   // look where the teammates' detections put the target, or sweep.
   Eigen::Vector3d p_est;
-  const bool has_estimate = TargetEstimate(view, agent, &p_est);
+  const bool has_estimate = BestTargetEstimate(view, agent, &p_est);
   double yaw_rate = c.yaw_gain * e.pan;
   double pan_rate, tilt_rate, zoom_rate;
   if (view.ego.has_data && HasDetection(e)) {

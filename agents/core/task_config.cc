@@ -48,7 +48,7 @@ ObservationConfig LoadObservationConfig(const YAML::Node& node, std::string_view
   ObservationConfig c;
   RejectUnknownKeys(node, path,
                     {"use_aoi", "stack_k", "stack_skip", "aoi_scale_s", "aoi_clip",
-                     "position_scale_m"});
+                     "position_scale_m", "monocular_fallback"});
   if (node) {
     ReadField(node, "use_aoi", path, c.use_aoi);
     ReadField(node, "stack_k", path, c.stack_k);
@@ -56,6 +56,7 @@ ObservationConfig LoadObservationConfig(const YAML::Node& node, std::string_view
     ReadField(node, "aoi_scale_s", path, c.aoi_scale_s);
     ReadField(node, "aoi_clip", path, c.aoi_clip);
     ReadField(node, "position_scale_m", path, c.position_scale_m);
+    ReadField(node, "monocular_fallback", path, c.monocular_fallback);
   }
   Validate(c);
   return c;

@@ -17,6 +17,9 @@ struct ObservationConfig {
   double aoi_scale_s = 0.5;    // AoI is observed as AoI / aoi_scale_s, clipped at aoi_clip; s, > 0
   double aoi_clip = 10.0;      // upper clip of the normalised AoI, > 0
   double position_scale_m = 100.0;  // positions are observed divided by this, m, > 0
+  // Without a triangulation, fill its block with the mean monocular estimate of the held
+  // detections (flag 0, uncertainty slot 1) instead of zeros; not in the paper, off by default.
+  bool monocular_fallback = false;
 };
 
 enum class RewardPath { kPerception, kPrivileged };

@@ -56,6 +56,11 @@ AgentNode::AgentNode(const deploy::Scenario& scenario, bus::Bus& bus, int id)
       throw datri::ConfigError("system.policy", "policy observation size " +
                                              std::to_string(policy_->obs_dim()) +
                                              " does not match the scenario's " + std::to_string(want));
+    const std::string mismatch =
+        PolicyLayoutMismatch(policy_->obs_layout(), ObservationLayout(n_, sc_.env.observation));
+    if (!mismatch.empty())
+      throw datri::ConfigError("system.policy",
+                               mismatch + " (check env.observation.monocular_fallback)");
     hidden_.assign(static_cast<std::size_t>(policy_->hidden_size()), 0.0f);
   }
   sample_ = sc_.system.online_training || !sc_.system.deterministic;

@@ -79,11 +79,8 @@ TrainerNode::TrainerNode(const deploy::Scenario& scenario, const TrainerNodeOpti
   spec.num_agents = n_;
   spec.obs_dim = obs_dim_;
   spec.state_dim = state_dim_;
-  const auto& oc = sc_.env.observation;
-  for (int k = 0; k < oc.stack_k; ++k)
-    for (const auto& b : agents::FrameLayout(n_, oc))
-      spec.obs_layout.push_back(
-          {oc.stack_k > 1 ? b.name + "@t-" + std::to_string(k * oc.stack_skip) : b.name, b.dim});
+  for (const auto& b : agents::ObservationLayout(n_, sc_.env.observation))
+    spec.obs_layout.push_back({b.name, b.dim});
   trainer_ = std::make_unique<Trainer>(cfg, spec);
   if (!init.empty()) {
     if (opt_.from_scratch) {

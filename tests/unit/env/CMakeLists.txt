@@ -8,7 +8,8 @@ gtest_discover_tests(env_test PROPERTIES LABELS unit)
 
 add_executable(env_eval_tool_test eval_tool_test.cc)
 datri_target_defaults(env_eval_tool_test)
-target_compile_definitions(env_eval_tool_test PRIVATE DATRI_EVAL_BIN="$<TARGET_FILE:datri-eval>")
+target_compile_definitions(env_eval_tool_test PRIVATE DATRI_EVAL_BIN="$<TARGET_FILE:datri-eval>"
+                           DATRI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(env_eval_tool_test datri-eval)
 target_link_libraries(env_eval_tool_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 gtest_discover_tests(env_eval_tool_test PROPERTIES LABELS unit)

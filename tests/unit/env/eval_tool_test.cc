@@ -171,4 +171,18 @@ TEST(DatriEval, MissingPolicyFileFailsCleanly) {
   EXPECT_NE(r.out.find("nonexistent.policy"), std::string::npos) << r.out;
 }
 
+// The shipped policy was trained without the monocular fallback: same observation size, other
+// meaning of one block, so only the recorded layout can tell; it must be refused by name.
+TEST(DatriEval, PolicyOfAnotherLayoutIsRefused) {
+  const std::string policy = std::string(DATRI_SOURCE_DIR) + "/trainer/policies/noisy.policy";
+  const std::string config = std::string(DATRI_SOURCE_DIR) + "/trainer/configs/noisy.yaml";
+  const Result r = RunEval("--config " + config + " --policy " + policy +
+                           " --episodes 1 --set observation.monocular_fallback=true");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("triangulation_or_monocular"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("monocular_fallback"), std::string::npos) << r.out;
+  const Result ok = RunEval("--config " + config + " --policy " + policy + " --episodes 1");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
 }  // namespace

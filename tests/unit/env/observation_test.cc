@@ -6,6 +6,8 @@
 #include <regex>
 #include <sstream>
 
+#include "agents/core/camera.h"
+#include "agents/core/detection.h"
 #include "agents/core/observation.h"
 #include "agents/core/reward.h"
 
@@ -78,6 +80,101 @@ TEST(Observation, EncodesTheHandComputedValues) {
   EXPECT_FLOAT_EQ(o[31], 0.5f);  // AoI 0.25 s / 0.5 s
   EXPECT_FLOAT_EQ(o[32], 0.0f);  // no triangulation
   for (int k = 0; k < 7; ++k) EXPECT_FLOAT_EQ(o[37 + k], static_cast<float>(v.prev_action[k]));
+}
+
+// A held record of a noise-free detection of p_WT by an agent at p_W looking along yaw, with the
+// target placed at (x, y) in normalised image coordinates (OpenCV axes) and at depth z.
+HeldRecord RecordSeeing(const Eigen::Vector3d& p_W, double yaw, double pan, double tilt,
+                        double x, double y, double z, const AgentConfig& agent,
+                        Eigen::Vector3d* p_WT) {
+  AgentState s;
+  s.p_W = p_W;
+  s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  s.pan = pan;
+  s.tilt = tilt;
+  s.zoom = 1.0;  // 60 deg across: |x| < 0.577, |y| < 0.325
+  const CameraPose pose = CameraPoseFromState(s);
+  *p_WT = pose.p_WC + pose.R_WC * Eigen::Vector3d(x * z, y * z, z);
+  Rng rng(3);
+  const Detection det = Detect(pose, IntrinsicsAtZoom(agent.camera, s.zoom), *p_WT, agent.camera,
+                               agent.detection, 0.0, 0.0, rng);
+  EXPECT_TRUE(det.valid) << "the test's target must be in view";
+  HeldRecord h;
+  h.record = MakeRecord(s, det);
+  h.has_data = true;
+  return h;
+}
+
+// Against the point the detection was made from: the box side fixes the depth along the optical
+// axis, so the estimate is exact off the image centre too (scaling the unit ray by that depth
+// would put this one, 0.4 and 0.25 off-axis, 9.6 % short).
+TEST(Observation, MonocularEstimateRecoversTheDetectedPoint) {
+  AgentConfig agent;
+  Eigen::Vector3d p_WT, p;
+  const HeldRecord h = RecordSeeing({5, -8, 20}, 0.7, 0.3, 0.2, 0.4, -0.25, 35.0, agent, &p_WT);
+  ASSERT_TRUE(MonocularEstimate(h, agent, &p));
+  EXPECT_LT((p - p_WT).norm(), 1e-9 * p_WT.norm());
+  HeldRecord none = h;
+  none.record.det_valid = 0.0;
+  EXPECT_FALSE(MonocularEstimate(none, agent, &p));
+  none = h;
+  none.has_data = false;
+  EXPECT_FALSE(MonocularEstimate(none, agent, &p));
+}
+
+// Without a triangulation the block is zeros, or with the fallback the mean of the monocular
+// estimates (here only the teammate's: the agent's own detection is missed) flagged 0.
+TEST(Observation, MonocularFallbackFillsTheTriangulationBlock) {
+  AgentConfig agent;
+  Eigen::Vector3d p_WT, unused;
+  AgentView v;
+  v.num_agents = 2;
+  v.ego = RecordSeeing({0, 0, 15}, 0.0, 0.0, 0.1, -0.1, 0.05, 40.0, agent, &unused);
+  v.ego.record.det_valid = 0.0;
+  v.mates[0] = RecordSeeing({30, 10, 25}, 2.0, -0.2, 0.0, 0.2, 0.1, 50.0, agent, &p_WT);
+  ASSERT_FALSE(v.tri.valid);
+  ObservationConfig oc;
+  RewardConfig rc;
+  std::vector<float> o(FrameDim(2, oc));
+  EncodeFrame(v, agent, oc, rc, o.data());
+  for (int k = 32; k < 37; ++k) EXPECT_EQ(o[k], 0.0f) << k;
+  oc.monocular_fallback = true;
+  EncodeFrame(v, agent, oc, rc, o.data());
+  EXPECT_EQ(o[32], 0.0f);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(o[33 + k], (p_WT[k] - v.ego.record.p_W[k]) / 100.0, 1e-6);
+  EXPECT_EQ(o[36], 1.0f);
+  // Two detections of the same point average to it; none leaves the block at zeros.
+  Eigen::Vector3d p_own, p;
+  v.ego = RecordSeeing({0, 0, 15}, 0.0, 0.0, 0.1, -0.1, 0.05, 40.0, agent, &p_own);
+  v.mates[0] = RecordSeeing({30, 10, 25}, 2.0, -0.2, 0.0, 0.2, 0.1, 50.0, agent, &p_WT);
+  bool triangulated = true;
+  ASSERT_TRUE(BestTargetEstimate(v, agent, &p, &triangulated));
+  EXPECT_FALSE(triangulated);
+  EXPECT_LT((p - 0.5 * (p_own + p_WT)).norm(), 1e-9 * p.norm());
+  v.ego.record.det_valid = v.mates[0].record.det_valid = 0.0;
+  EXPECT_FALSE(BestTargetEstimate(v, agent, &p));
+  EncodeFrame(v, agent, oc, rc, o.data());
+  for (int k = 32; k < 37; ++k) EXPECT_EQ(o[k], 0.0f) << k;
+}
+
+TEST(Observation, PolicyLayoutMismatchNamesTheBlock) {
+  ObservationConfig oc;
+  std::vector<PolicyObsField> recorded;
+  for (const auto& b : ObservationLayout(2, oc)) recorded.push_back({b.name, b.dim});
+  EXPECT_EQ(PolicyLayoutMismatch(recorded, ObservationLayout(2, oc)), "");
+  EXPECT_EQ(PolicyLayoutMismatch({}, ObservationLayout(2, oc)), "");  // none recorded
+  oc.monocular_fallback = true;
+  EXPECT_EQ(PolicyLayoutMismatch(recorded, ObservationLayout(2, oc)),
+            "observation block 3 is triangulation[5] in the policy file, "
+            "triangulation_or_monocular[5] in this configuration");
+  oc.monocular_fallback = false;
+  oc.stack_k = 2;
+  oc.stack_skip = 10;
+  const auto stacked = ObservationLayout(2, oc);
+  ASSERT_EQ(stacked.size(), 2 * recorded.size());
+  EXPECT_EQ(stacked[recorded.size()].name, "ego_state@t-10");
+  EXPECT_NE(PolicyLayoutMismatch(recorded, stacked).find("block 0 is ego_state[12]"),
+            std::string::npos);
 }
 
 TEST(Observation, FrameStackIsNewestFirstWithSkip) {

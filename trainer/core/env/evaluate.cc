@@ -17,6 +17,12 @@ FileEvalPolicy::FileEvalPolicy(const std::string& path, const VectorEnv& env)
                              " observation values, the environment gives " +
                              std::to_string(env.obs_dim()) +
                              " (check num_agents, observation.use_aoi and stack_k)");
+  const std::string mismatch = agents::PolicyLayoutMismatch(
+      policy_->obs_layout(),
+      agents::ObservationLayout(env.num_agents(), env.config().observation));
+  if (!mismatch.empty())
+    throw std::runtime_error(path + ": " + mismatch +
+                             " (check observation.monocular_fallback, use_aoi and stack_k)");
   hidden_.assign(static_cast<std::size_t>(env.num_envs()) * env.num_agents() *
                      std::max(1, policy_->hidden_size()),
                  0.0f);

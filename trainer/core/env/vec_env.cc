@@ -105,7 +105,6 @@ VectorEnv::VectorEnv(const EnvConfig& config, int num_envs, int threads)
   frame_dim_ = agents::FrameDim(config_.num_agents, config_.observation);
   obs_dim_ = agents::ObservationDim(config_.num_agents, config_.observation);
   state_dim_ = GlobalStateDim(config_.num_agents);
-  layout_ = agents::FrameLayout(config_.num_agents, config_.observation);
   levels_ = LevelsAt(config_.curriculum, 0.0);
   worlds_.reserve(static_cast<std::size_t>(num_envs));
   for (int e = 0; e < num_envs; ++e) worlds_.push_back(std::make_unique<World>(config_, frame_dim_));
@@ -120,12 +119,8 @@ EnvSpec VectorEnv::Spec() const {
   s.obs_dim = obs_dim_;
   s.state_dim = state_dim_;
   s.action_dim = kActionDim;
-  for (int k = 0; k < config_.observation.stack_k; ++k)
-    for (const auto& b : layout_)
-      s.obs_layout.push_back({config_.observation.stack_k > 1
-                                  ? b.name + "@t-" + std::to_string(k * config_.observation.stack_skip)
-                                  : b.name,
-                              b.dim});
+  for (const auto& b : agents::ObservationLayout(config_.num_agents, config_.observation))
+    s.obs_layout.push_back({b.name, b.dim});
   return s;
 }
 

@@ -117,7 +117,6 @@ class VectorEnv final : public VecEnv {
   EnvConfig config_;
   int num_envs_;
   int obs_dim_, frame_dim_, state_dim_;
-  std::vector<agents::ObsBlock> layout_;
   CurriculumLevels levels_{};
   std::vector<std::unique_ptr<World>> worlds_;
   WorldPool pool_;
