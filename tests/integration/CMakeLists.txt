@@ -24,6 +24,14 @@ if(DATRI_WITH_FASTDDS AND DATRI_WITH_CYCLONEDDS)
   set_tests_properties(integration_smoke_mixed PROPERTIES LABELS integration TIMEOUT 90)
 endif()
 
+# A policy file of another observation layout is refused by name. DDS domain 151.
+if(DATRI_WITH_FASTDDS AND EXISTS ${PROJECT_SOURCE_DIR}/trainer/policies/noisy.policy)
+  add_test(NAME integration_agent_policy_layout
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_policy_layout_test.sh $<TARGET_FILE:datri-agent>
+                   ${_sc}/smoke.yaml ${PROJECT_SOURCE_DIR}/trainer/policies/noisy.policy 151)
+  set_tests_properties(integration_agent_policy_layout PROPERTIES LABELS integration TIMEOUT 60)
+endif()
+
 # C++ integration tests: the distributed run against the vectorized environment (estimator
 # metrics) and against an independent Monte Carlo of the channel (AoI, latency). Wall-clock
 # sensitive: run alone (RUN_SERIAL). DDS domains 146 and 147.
