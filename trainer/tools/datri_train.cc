@@ -19,6 +19,7 @@
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_override.h"
+#include "agents/core/observation.h"
 #include "agents/core/policy_file.h"
 #include "trainer/core/env/vec_env.h"
 #include "trainer/core/trainer.h"
@@ -153,7 +154,15 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
     spdlog::info("resumed from {} at update {}, global step {}", a.resume, trainer.num_updates(),
                  trainer.global_step() / N);
   } else if (!a.init_policy.empty()) {
-    trainer.LoadActor(datri::agents::ReadPolicyFile(a.init_policy));
+    const datri::agents::PolicyFile file = datri::agents::ReadPolicyFile(a.init_policy);
+    trainer.LoadActor(file);
+    // Allowed on purpose (a policy can be fine-tuned into a new meaning of a block, such as the
+    // monocular fallback), but said: what it was trained on is not what it will see.
+    const std::string mismatch = datri::agents::PolicyLayoutMismatch(
+        file.obs_layout, datri::agents::ObservationLayout(venv.num_agents(), tf.env.observation));
+    if (!mismatch.empty())
+      spdlog::warn("--init-policy {}: {}; the exported policy records this configuration's layout",
+                   a.init_policy, mismatch);
     const int warmup = tf.trainer.critic_warmup_updates;
     spdlog::info("actor and observation statistics from {} (version {}); a fresh critic{}",
                  a.init_policy, trainer.num_updates(),

@@ -6,7 +6,8 @@
 # the run file edited by hand, and a misspelt --set key is rejected with its path. --init-policy
 # starts the actor from a policy file: after critic-only updates the exported actor evaluates
 # exactly as the file it started from (datri-eval, same seed); it cannot be combined with
-# --resume, and a file of another shape is rejected with the reason.
+# --resume, and a file of another shape is rejected with the reason; one of another layout (same
+# sizes) is fine-tuned with a warning.
 set -euo pipefail
 train="$1"
 eval_tool="$(dirname "$train")/datri-eval"
@@ -58,6 +59,7 @@ grep -q "env.spawn.max_pointing_eror_deg" "$dir/f.log" || { cat "$dir/f.log"; ex
 "$train" --config "$dir/run.yaml" --out "$dir/g" --steps 32 --init-policy "$dir/b/policy.datri" \
   --set trainer.critic_warmup_updates=2 --no-tty > "$dir/g.log" 2>&1 || { cat "$dir/g.log"; exit 1; }
 grep -q "fresh critic" "$dir/g.log" || { cat "$dir/g.log"; exit 1; }
+grep -q "layout" "$dir/g.log" && { echo "layout warning for the same layout:"; cat "$dir/g.log"; exit 1; }
 [[ "$(sed -n 2p "$dir/g/curves.csv" | cut -d, -f1-2)" == "5,16" ]] || {
   echo "init-policy run does not continue the file's version at global step 0:"; cat "$dir/g/curves.csv"; exit 1; }
 for p in b g; do
@@ -75,4 +77,10 @@ grep -q "excludes" "$dir/i.log" || { cat "$dir/i.log"; exit 1; }
 if "$train" --config "$dir/run.yaml" --set trainer.gru_hidden=32 --out "$dir/j" --steps 16 \
   --init-policy "$dir/b/policy.datri" > "$dir/j.log" 2>&1; then echo "wrong-shape policy accepted"; exit 1; fi
 grep -q "hidden_size differs" "$dir/j.log" || { cat "$dir/j.log"; exit 1; }
+# A policy fine-tuned into another layout (same sizes) is allowed, with a warning naming the
+# block, and the exported file records the new layout.
+"$train" --config "$dir/run.yaml" --out "$dir/k" --steps 16 --init-policy "$dir/b/policy.datri" \
+  --set env.observation.monocular_fallback=true --no-tty > "$dir/k.log" 2>&1 || { cat "$dir/k.log"; exit 1; }
+grep -q "observation block .* is triangulation\[5\] in the policy file" "$dir/k.log" || { cat "$dir/k.log"; exit 1; }
+grep -q "triangulation_or_monocular" "$dir/k/policy.datri" || { echo "exported layout not updated"; exit 1; }
 echo "ok"
