@@ -54,9 +54,7 @@ bool MonocularEstimate(const HeldRecord& h, const AgentConfig& agent, Eigen::Vec
   return true;
 }
 
-bool BestTargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p_W,
-                        bool* triangulated) {
-  if (triangulated) *triangulated = view.tri.valid;
+bool BestTargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p_W) {
   if (view.tri.valid) {
     *p_W = view.tri.p_WT;
     return true;

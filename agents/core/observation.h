@@ -68,10 +68,9 @@ void TriangulateView(AgentView& view, const CameraConfig& camera,
 bool MonocularEstimate(const HeldRecord& h, const AgentConfig& agent, Eigen::Vector3d* p_W);
 
 // The best target position the view supports: its triangulation when valid, else the mean of
-// the monocular estimates of every held record with a detection. False when there is none.
-// `triangulated` (optional) tells which of the two it was.
-bool BestTargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p_W,
-                        bool* triangulated = nullptr);
+// the monocular estimates of every held record with a detection (view.tri.valid tells which).
+// False when there is none.
+bool BestTargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::Vector3d* p_W);
 
 // Names and sizes of the blocks of one observation frame.
 struct ObsBlock {

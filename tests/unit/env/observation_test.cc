@@ -147,9 +147,8 @@ TEST(Observation, MonocularFallbackFillsTheTriangulationBlock) {
   Eigen::Vector3d p_own, p;
   v.ego = RecordSeeing({0, 0, 15}, 0.0, 0.0, 0.1, -0.1, 0.05, 40.0, agent, &p_own);
   v.mates[0] = RecordSeeing({30, 10, 25}, 2.0, -0.2, 0.0, 0.2, 0.1, 50.0, agent, &p_WT);
-  bool triangulated = true;
-  ASSERT_TRUE(BestTargetEstimate(v, agent, &p, &triangulated));
-  EXPECT_FALSE(triangulated);
+  ASSERT_FALSE(v.tri.valid);  // so the estimate below is the monocular mean
+  ASSERT_TRUE(BestTargetEstimate(v, agent, &p));
   EXPECT_LT((p - 0.5 * (p_own + p_WT)).norm(), 1e-9 * p.norm());
   v.ego.record.det_valid = v.mates[0].record.det_valid = 0.0;
   EXPECT_FALSE(BestTargetEstimate(v, agent, &p));
