@@ -58,6 +58,7 @@ void VisitFields(TrainConfig& c, F&& f) {
   f("imitation_updates", c.imitation_updates);
   f("imitation_epochs", c.imitation_epochs);
   f("imitation_expert_mix", c.imitation_expert_mix);
+  f("expert_coef", c.expert_coef);
   f("critic_warmup_updates", c.critic_warmup_updates);
   f("value_normalization", c.value_normalization);
   f("normalize_observations", c.normalize_observations);
@@ -109,6 +110,7 @@ void Validate(const TrainConfig& c, std::string_view path) {
   CheckRange(F("imitation_updates"), c.imitation_updates, 0, 1e9);
   CheckRange(F("imitation_epochs"), c.imitation_epochs, 1, 1000);
   CheckRange(F("imitation_expert_mix"), c.imitation_expert_mix, 0.0, 1.0);
+  CheckRange(F("expert_coef"), c.expert_coef, 0.0, 1e6);
   CheckRange(F("critic_warmup_updates"), c.critic_warmup_updates, 0, 1e9);
 }
 

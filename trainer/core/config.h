@@ -70,6 +70,12 @@ struct TrainConfig {
   int imitation_updates = 0;        // [0, 1e9]; 0 = plain MAPPO from scratch (the paper)
   int imitation_epochs = 4;         // passes per imitation update [1, 1000]
   double imitation_expert_mix = 1.0;  // initial expert probability [0, 1]
+  // After the warm start, expert_coef > 0 keeps an expert term in PPO's actor loss: the same
+  // masked squared error of the actor's mean to the expert's action, labelled on the states the
+  // actor's own rollouts visit, weighted by expert_coef (not in the paper; 0 = plain PPO). It
+  // pulls the policy toward behaviour the reward alone does not teach at these budgets (the
+  // scripted expert never loses the target), the PPO surrogate pulls it toward the reward.
+  double expert_coef = 0.0;         // [0, 1e6]
 
   // --- critic warm-up ---
   // The first critic_warmup_updates updates of a trainer process optimise only the critic (the

@@ -326,6 +326,16 @@ struct Trainer::Impl {
                               " needs an environment with an expert (VecEnv::ExpertActions); "
                               "this one has none, use 0");
     }
+    if (cfg.expert_coef > 0.0) {
+      expert_actions.assign(static_cast<std::size_t>(B) * kActionDim, 0.0f);
+      if (!env || !env->ExpertActions(expert_actions.data()))
+        throw ConfigError("trainer.expert_coef",
+                          "value " + std::to_string(cfg.expert_coef) +
+                              " needs an environment with an expert (VecEnv::ExpertActions); " +
+                              (env ? "this one has none" : "online training has none") +
+                              ", use 0");
+      buf_expert.assign(TB * kActionDim, 0.0f);
+    }
   }
 
   // Projection onto log_std <= max_log_std (TrainConfig::max_log_std says why).
@@ -413,7 +423,11 @@ struct Trainer::Impl {
       const float* ap = a.data_ptr<float>();
       for (std::size_t i = 0; i < env_actions.size(); ++i)
         env_actions[i] = std::clamp(ap[i], -1.0f, 1.0f);
-      if (imitate) ChooseImitationActions(mean, expert_prob, t);
+      if (imitate) {
+        ChooseImitationActions(mean, expert_prob, t);
+      } else if (cfg.expert_coef > 0.0) {
+        env->ExpertActions(&buf_expert[static_cast<std::size_t>(t) * B * kActionDim]);
+      }
 
       StepOutput out;
       out.obs = cur_obs.data();
@@ -502,8 +516,9 @@ struct Trainer::Impl {
 
   // Chunks of one update on the CPU: [L, C, ...] (h0 [C, H]); ret and val_old in return units.
   // mask [L, C] marks valid steps (undefined: all valid, the rollout case).
+  // expert [L, C, 7]: the expert's actions for the expert term (undefined: no expert term).
   struct Batch {
-    torch::Tensor obs, state, act, logp_old, start, adv, ret, val_old, h0, mask;
+    torch::Tensor obs, state, act, logp_old, start, adv, ret, val_old, h0, mask, expert;
   };
 
   // The rollout buffers as a batch (chunk index k*B + b).
@@ -520,6 +535,7 @@ struct Trainer::Impl {
     b.ret = Chunk(Blob(buf_ret, {T, B}));
     b.val_old = Chunk(Blob(buf_val, {T, B}));
     if (H > 0) b.h0 = Blob(buf_h, {K, L, B, H}).select(1, 0).reshape({K * B, H}).contiguous();
+    if (!imitate && cfg.expert_coef > 0.0) b.expert = Chunk(Blob(buf_expert, {T, B, kActionDim}));
     OptimizeBatch(b, cfg.num_minibatches, st, imitate);
   }
 
@@ -542,6 +558,8 @@ struct Trainer::Impl {
     const torch::Tensor logp_old = b.logp_old.to(device);
     const torch::Tensor start = b.start.to(device);
     const torch::Tensor adv_all = b.adv.to(device);
+    const bool expert_term = !imitate && b.expert.defined();
+    const torch::Tensor expert_all = expert_term ? b.expert.to(device) : torch::Tensor();
     const bool masked = b.mask.defined();
     const torch::Tensor mask_all = masked ? b.mask.to(device) : torch::Tensor();
     torch::Tensor ret = b.ret;
@@ -604,7 +622,7 @@ struct Trainer::Impl {
     } join{critic_thread};
 
     const auto actor_t0 = std::chrono::steady_clock::now();
-    double pl = 0, ent = 0, kl = 0, cf = 0;
+    double pl = 0, ent = 0, kl = 0, cf = 0, xl = 0;
     int count = 0;
     for (int epoch = 0; epoch < epochs; ++epoch) {
       for (int m = 0; m < M; ++m) {
@@ -648,7 +666,13 @@ struct Trainer::Impl {
           st.initial_max_abs_log_ratio = d.max().item<double>();
         }
         const SurrogateOut s = Surrogate(logp, logp_old_mb, adv, cfg.clip_ratio, mask);
-        const torch::Tensor actor_loss = s.loss - cfg.entropy_coef * entropy;
+        torch::Tensor actor_loss = s.loss - cfg.entropy_coef * entropy;
+        if (expert_term) {
+          const torch::Tensor e =
+              MaskedMean(ImitationError(mean, expert_all.index_select(1, idx)), mask);
+          actor_loss = actor_loss + cfg.expert_coef * e;
+          xl += e.item<double>();
+        }
         actor_opt->zero_grad();
         actor_loss.backward();
         StepActor();
@@ -669,6 +693,7 @@ struct Trainer::Impl {
     st.entropy = ent / count;
     st.approx_kl = kl / count;
     st.clip_fraction = cf / count;
+    st.expert_loss = xl / count;
   }
 
   // Squared error of the actor's mean to the expert's action, summed over the action dims. An
@@ -1194,6 +1219,7 @@ struct Trainer::Impl {
   // Env output scratch.
   std::vector<float> final_state, env_reward, env_actions;
   std::vector<float> expert_actions;  // [B*7], imitation targets of the current step
+  std::vector<float> buf_expert;      // [T*B*7], the expert term's targets (expert_coef > 0)
   std::vector<std::uint8_t> env_term, env_trunc;
   std::vector<EpisodeInfo> env_episode;
   // Rollout [T, B, ...].

@@ -81,6 +81,8 @@ struct UpdateStats {
   double entropy = 0.0;           // per agent-step, nats
   double approx_kl = 0.0;         // E[(r - 1) - log r]
   double clip_fraction = 0.0;     // fraction of samples with |r - 1| > clip_ratio
+  double expert_loss = 0.0;       // expert term (expert_coef > 0): the actor's squared error
+                                  // to the expert's actions, before the weight; else 0
   double actor_lr = 0.0;          // learning rate used in this update
   // max |logp_train - logp_rollout| in the first minibatch, before any gradient step: 0 up to
   // rounding when the chunked BPTT (stored hidden states, resets) reproduces the rollout.

@@ -219,6 +219,7 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
     r.entropy = s.entropy;
     r.approx_kl = s.approx_kl;
     r.clip_fraction = s.clip_fraction;
+    r.expert_loss = s.expert_loss;
     r.actor_lr = s.actor_lr;
     r.fps = s.fps;
     r.env_step_s = env_s;

@@ -72,7 +72,7 @@ TrainFile LoadTrainFileFromPath(const std::string& file) { return LoadTrainFile(
 void WriteCurveHeader(std::ostream& os) {
   os << "update,global_step,env_steps,wall_s,mean_reward,episodes,episode_return,"
         "valid_tri_rate,episode_length,policy_loss,value_loss,entropy,approx_kl,clip_fraction,"
-        "actor_lr,fps,env_step_s,rollout_s,update_s";
+        "expert_loss,actor_lr,fps,env_step_s,rollout_s,update_s";
   for (int d = 0; d < kNumCurriculumDims; ++d)
     os << ",level_" << ToString(static_cast<CurriculumDim>(d));
   os << "\n";
@@ -82,7 +82,7 @@ void WriteCurveRow(std::ostream& os, const CurveRow& r) {
   os << r.update << "," << r.global_step << "," << r.env_steps << "," << r.wall_s << ","
      << r.mean_reward << "," << r.episodes << "," << r.episode_return << "," << r.valid_rate
      << "," << r.episode_length << "," << r.policy_loss << "," << r.value_loss << ","
-     << r.entropy << "," << r.approx_kl << "," << r.clip_fraction << "," << r.actor_lr << ","
+     << r.entropy << "," << r.approx_kl << "," << r.clip_fraction << "," << r.expert_loss << "," << r.actor_lr << ","
      << r.fps << "," << r.env_step_s << "," << r.rollout_s << "," << r.update_s;
   for (int d = 0; d < kNumCurriculumDims; ++d) os << "," << r.levels[d];
   os << "\n";

@@ -89,6 +89,7 @@ struct CurveRow {
   double valid_rate = 0.0;  // valid-triangulation rate of the episodes that ended [0, 1]
   double episode_length = 0.0;
   double policy_loss = 0.0, value_loss = 0.0, entropy = 0.0, approx_kl = 0.0, clip_fraction = 0.0;
+  double expert_loss = 0.0;  // the expert term's squared error (trainer.expert_coef > 0)
   double actor_lr = 0.0;
   double fps = 0.0;         // env steps per second of this update
   double env_step_s = 0.0;  // time in env Step during the rollout

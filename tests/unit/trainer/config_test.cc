@@ -62,6 +62,9 @@ TEST(TrainConfig, ValidationNamesTheField) {
   c.imitation_expert_mix = 1.5;
   EXPECT_EQ(FieldOf(c), "trainer.imitation_expert_mix");
   c = TrainConfig{};
+  c.expert_coef = -0.1;
+  EXPECT_EQ(FieldOf(c), "trainer.expert_coef");
+  c = TrainConfig{};
   c.max_log_std = 6.0;
   EXPECT_EQ(FieldOf(c), "trainer.max_log_std");
   c = TrainConfig{};

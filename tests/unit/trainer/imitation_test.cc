@@ -76,6 +76,56 @@ TEST(Imitation, DaggerReachesTheExpertOnTheToyEnv) {
   EXPECT_FALSE(trainer.RunUpdate().imitation);
 }
 
+// Mean actor-to-expert squared error of the last `n` of `updates` PPO updates from the same
+// initialisation, with the expert term at weight `coef`.
+double ExpertErrorAfterPpo(double coef, int updates, int n, double* last_return) {
+  ToyEnvConfig ec;
+  ec.num_envs = 16;
+  ec.episode_steps = 40;
+  ToyPointMassEnv env(ec);
+  TrainConfig c;
+  c.seed = 5;
+  c.num_threads = 1;
+  c.expert_coef = coef;
+  Trainer trainer(c, env);
+  double err = 0.0, ret = 0.0;
+  int counted = 0;
+  for (int u = 0; u < updates; ++u) {
+    const UpdateStats s = trainer.RunUpdate();
+    EXPECT_FALSE(s.imitation);
+    if (coef == 0.0) {
+      EXPECT_EQ(s.expert_loss, 0.0);
+    }
+    if (u >= updates - n) {
+      err += s.expert_loss / n;
+      if (s.episodes > 0) ret += s.episode_return, ++counted;
+    }
+  }
+  if (last_return) *last_return = counted ? ret / counted : 0.0;
+  return err;
+}
+
+// PPO with the expert term: the actor's mean, labelled on the states of its own (sampled)
+// rollouts, is pulled onto the expert's actions, and its return toward the expert's, where the
+// same number of plain PPO updates from the same initialisation is still far from both.
+TEST(Imitation, TheExpertTermPullsPpoTowardTheExpert) {
+  ToyEnvConfig ec;
+  ec.num_envs = 16;
+  ec.episode_steps = 40;
+  const double expert = ExpertReturn(ec, 99, 200);
+  double ret_with = 0.0, ret_without = 0.0;
+  const double err_with = ExpertErrorAfterPpo(5.0, 25, 4, &ret_with);
+  // Plain PPO reports no expert term; measure its error to the expert independently, as the
+  // error of the term's first update is the untrained actor's.
+  ExpertErrorAfterPpo(0.0, 25, 4, &ret_without);
+  const double err_first = ExpertErrorAfterPpo(5.0, 1, 1, nullptr);
+  std::printf("expert term: error %.4f -> %.4f, return %.3f; plain PPO return %.3f; expert %.3f\n",
+              err_first, err_with, ret_with, ret_without, expert);
+  EXPECT_LT(err_with, 0.2 * err_first);
+  EXPECT_GT(ret_with, expert - 0.3 * std::abs(expert));
+  EXPECT_GT(ret_with, ret_without);
+}
+
 class NoExpertEnv final : public ToyPointMassEnv {
  public:
   using ToyPointMassEnv::ToyPointMassEnv;
@@ -96,6 +146,13 @@ TEST(Imitation, AnEnvWithoutExpertIsAConfigErrorNamingTheField) {
   }
   c.imitation_updates = 0;
   EXPECT_NO_THROW(Trainer(c, env));
+  c.expert_coef = 0.5;
+  try {
+    Trainer trainer(c, env);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("trainer.expert_coef"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

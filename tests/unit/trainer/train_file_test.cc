@@ -148,7 +148,7 @@ TEST(TrainFile, CurveCsvHasOneColumnPerValue) {
   std::getline(is, header);
   std::getline(is, row);
   auto count = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
-  EXPECT_EQ(count(header), 19 + kNumCurriculumDims);
+  EXPECT_EQ(count(header), 20 + kNumCurriculumDims);
   EXPECT_EQ(count(header), count(row));
   EXPECT_EQ(row.substr(0, 12), "2,128,8192,0");
   EXPECT_NE(header.find("level_observation_noise"), std::string::npos);
