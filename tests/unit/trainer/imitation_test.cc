@@ -36,17 +36,28 @@ double ExpertReturn(ToyEnvConfig ec, std::uint64_t seed, int episodes) {
   return sum / done;
 }
 
+// The small toy world both kinds of test train on, and their trainer settings.
+ToyEnvConfig SmallToyEnv() {
+  ToyEnvConfig ec;
+  ec.num_envs = 16;
+  ec.episode_steps = 40;
+  return ec;
+}
+
+TrainConfig ToyTrainConfig() {
+  TrainConfig c;
+  c.seed = 5;
+  c.num_threads = 1;
+  return c;
+}
+
 // The imitation warm start alone (DAgger, expert probability 1 -> 0) brings the actor's own
 // episodes, run on its mean actions in the last updates, close to the expert's return, and
 // the regression loss falls by an order of magnitude. Measured numbers are in the comments.
 TEST(Imitation, DaggerReachesTheExpertOnTheToyEnv) {
-  ToyEnvConfig ec;
-  ec.num_envs = 16;
-  ec.episode_steps = 40;
+  const ToyEnvConfig ec = SmallToyEnv();
   ToyPointMassEnv env(ec);
-  TrainConfig c;
-  c.seed = 5;
-  c.num_threads = 1;
+  TrainConfig c = ToyTrainConfig();
   c.imitation_updates = 30;
   c.imitation_epochs = 8;
   Trainer trainer(c, env);
@@ -79,13 +90,8 @@ TEST(Imitation, DaggerReachesTheExpertOnTheToyEnv) {
 // Mean actor-to-expert squared error of the last `n` of `updates` PPO updates from the same
 // initialisation, with the expert term at weight `coef`.
 double ExpertErrorAfterPpo(double coef, int updates, int n, double* last_return) {
-  ToyEnvConfig ec;
-  ec.num_envs = 16;
-  ec.episode_steps = 40;
-  ToyPointMassEnv env(ec);
-  TrainConfig c;
-  c.seed = 5;
-  c.num_threads = 1;
+  ToyPointMassEnv env(SmallToyEnv());
+  TrainConfig c = ToyTrainConfig();
   c.expert_coef = coef;
   Trainer trainer(c, env);
   double err = 0.0, ret = 0.0;
@@ -109,10 +115,7 @@ double ExpertErrorAfterPpo(double coef, int updates, int n, double* last_return)
 // rollouts, is pulled onto the expert's actions, and its return toward the expert's, where the
 // same number of plain PPO updates from the same initialisation is still far from both.
 TEST(Imitation, TheExpertTermPullsPpoTowardTheExpert) {
-  ToyEnvConfig ec;
-  ec.num_envs = 16;
-  ec.episode_steps = 40;
-  const double expert = ExpertReturn(ec, 99, 200);
+  const double expert = ExpertReturn(SmallToyEnv(), 99, 200);
   double ret_with = 0.0, ret_without = 0.0;
   const double err_with = ExpertErrorAfterPpo(5.0, 25, 4, &ret_with);
   // Plain PPO reports no expert term; measure its error to the expert independently, as the
