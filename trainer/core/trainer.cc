@@ -327,14 +327,13 @@ struct Trainer::Impl {
                               "this one has none, use 0");
     }
     if (cfg.expert_coef > 0.0) {
-      expert_actions.assign(static_cast<std::size_t>(B) * kActionDim, 0.0f);
-      if (!env || !env->ExpertActions(expert_actions.data()))
+      buf_expert.assign(TB * kActionDim, 0.0f);
+      if (!env || !env->ExpertActions(buf_expert.data()))
         throw ConfigError("trainer.expert_coef",
                           "value " + std::to_string(cfg.expert_coef) +
                               " needs an environment with an expert (VecEnv::ExpertActions); " +
                               (env ? "this one has none" : "online training has none") +
                               ", use 0");
-      buf_expert.assign(TB * kActionDim, 0.0f);
     }
   }
 
@@ -558,7 +557,7 @@ struct Trainer::Impl {
     const torch::Tensor logp_old = b.logp_old.to(device);
     const torch::Tensor start = b.start.to(device);
     const torch::Tensor adv_all = b.adv.to(device);
-    const bool expert_term = !imitate && b.expert.defined();
+    const bool expert_term = b.expert.defined();  // Optimize leaves it undefined when imitating
     const torch::Tensor expert_all = expert_term ? b.expert.to(device) : torch::Tensor();
     const bool masked = b.mask.defined();
     const torch::Tensor mask_all = masked ? b.mask.to(device) : torch::Tensor();

@@ -118,8 +118,9 @@ TEST(Imitation, TheExpertTermPullsPpoTowardTheExpert) {
   const double expert = ExpertReturn(SmallToyEnv(), 99, 200);
   double ret_with = 0.0, ret_without = 0.0;
   const double err_with = ExpertErrorAfterPpo(5.0, 25, 4, &ret_with);
-  // Plain PPO reports no expert term; measure its error to the expert independently, as the
-  // error of the term's first update is the untrained actor's.
+  // Plain PPO from the same initialisation gives the return to beat (its updates report no
+  // expert term, checked inside); the error reported by the first update with the term is
+  // the untrained actor's, the reference for the error's fall.
   ExpertErrorAfterPpo(0.0, 25, 4, &ret_without);
   const double err_first = ExpertErrorAfterPpo(5.0, 1, 1, nullptr);
   std::printf("expert term: error %.4f -> %.4f, return %.3f; plain PPO return %.3f; expert %.3f\n",
