@@ -19,6 +19,7 @@ Detection Detect(const CameraPose& pose, const Intrinsics& intr, const Eigen::Ve
   const double noise_v = rng.Normal();
 
   Detection det;
+  det.miss_drawn = miss_draw < config.miss_probability * Clamp01(miss_prob_scale);
   const Projection proj = Project(pose, intr, p_WT);
   if (!proj.in_front) {
     det.reason = DetectionReason::kBehind;
@@ -38,7 +39,7 @@ Detection Detect(const CameraPose& pose, const Intrinsics& intr, const Eigen::Ve
     det.reason = DetectionReason::kTooSmall;
     return det;
   }
-  if (miss_draw < config.miss_probability * Clamp01(miss_prob_scale)) {
+  if (det.miss_drawn) {
     det.reason = DetectionReason::kMissed;
     return det;
   }

@@ -36,6 +36,10 @@ struct Detection {
   double h_px = 0.0;       // box height [px]
   double area_norm = 0.0;  // box area / image area
   DetectionReason reason = DetectionReason::kBehind;
+  // The random miss draw fell below the miss probability, whatever the geometry: the detection
+  // would have been missed even with the target in view. Lets the simulator measure the ceiling
+  // that random misses put on validity for any policy; not part of a detector's output on the wire.
+  bool miss_drawn = false;
 };
 
 // pixel_noise_scale and miss_prob_scale (curriculum factors) are clamped to [0, 1].

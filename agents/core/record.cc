@@ -19,6 +19,7 @@ AgentRecord MakeRecord(const AgentState& state, const Detection& detection) {
   r.u = detection.valid ? detection.u : 0.0;
   r.v = detection.valid ? detection.v : 0.0;
   r.box_px = detection.valid ? detection.w_px : 0.0;
+  r.miss_drawn = detection.miss_drawn ? 1.0 : 0.0;
   return r;
 }
 

@@ -28,7 +28,10 @@ struct AgentRecord {
   double u = 0.0;             // detected box centre [px]
   double v = 0.0;             // detected box centre [px]
   double box_px = 0.0;        // detected box side [px]
-  double spare = 0.0;         // keeps the record at 16 doubles (128 bytes)
+  // 1 when the detector's random miss draw fell, whatever the geometry (Detection::miss_drawn):
+  // simulator bookkeeping for the validity ceiling, kept at 16 doubles (128 bytes). A record
+  // rebuilt from the wire leaves it 0; nothing acts on it.
+  double miss_drawn = 0.0;
 };
 static_assert(sizeof(AgentRecord) == 16 * sizeof(double));
 

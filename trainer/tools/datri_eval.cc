@@ -143,7 +143,7 @@ void WriteSweep(const EnvConfig& base, const Args& a, bool tty) {
   const bool delay = a.sweep == "delay";
   csv << (delay ? "latency_mean_ms" : "target_speed_mps")
       << ",N,rmse_m,rmse_std_m,sqrt_trace_m,tri_valid_pct,visibility_pct,convergence_steps,"
-         "collisions_pct,track_loss\n";
+         "collisions_pct,track_loss,tri_valid_ceiling_pct\n";
   for (int k = 0; k < a.sweep_points; ++k) {
     const double frac = a.sweep_points > 1 ? double(k) / (a.sweep_points - 1) : 0.0;
     EnvConfig cfg = base;
@@ -168,7 +168,7 @@ void WriteSweep(const EnvConfig& base, const Args& a, bool tty) {
     csv << value << "," << r.n << "," << m.rmse_m.mean << "," << m.rmse_m.std << ","
         << r.mean_sqrt_trace_m << "," << m.tri_valid_pct.mean << "," << m.visibility_pct.mean
         << "," << m.convergence_steps.mean << "," << m.collisions_pct.mean << ","
-        << m.track_loss.mean << "\n";
+        << m.track_loss.mean << "," << r.valid_ceiling_pct.mean << "\n";
   }
   std::printf("wrote %s\n", a.sweep_csv.c_str());
 }
@@ -282,6 +282,12 @@ int main(int argc, char** argv) {
     std::printf("%s", md.c_str());
     std::printf("(%lld world steps in %.1f s, %.0f steps/s)\n", static_cast<long long>(res.steps),
                 res.wall_s, res.steps / std::max(res.wall_s, 1e-9));
+    // The detector's random misses are drawn alike for every policy on a seed: no policy's tri
+    // valid can pass this figure, which tells how much room a policy has left.
+    std::printf("tri valid ceiling set by the detector's random misses: %.2f %% (%.2f points above "
+                "this policy)\n",
+                row.valid_ceiling_pct.mean,
+                row.valid_ceiling_pct.mean - row.metrics.tri_valid_pct.mean);
     nlohmann::json j = RowJson(row);
     j["config"] = SummarizeEnvConfig(cfg);
     j["seed"] = a.seed;

@@ -11,6 +11,7 @@ TableRow MakeRow(const std::string& method, const EvalResult& r) {
   row.metrics = r.episodes.Summarize();
   row.n = row.metrics.episodes;
   row.mean_sqrt_trace_m = estimator::ClippedSummary(r.mean_sqrt_trace).mean;
+  row.valid_ceiling_pct = estimator::ClippedSummary(r.valid_ceiling_pct);
   return row;
 }
 
@@ -59,7 +60,8 @@ nlohmann::json RowJson(const TableRow& r) {
           {"convergence_steps", SummaryJson(m.convergence_steps)},
           {"collisions_pct", SummaryJson(m.collisions_pct)},
           {"track_loss", SummaryJson(m.track_loss)},
-          {"mean_sqrt_trace_m", r.mean_sqrt_trace_m}};
+          {"mean_sqrt_trace_m", r.mean_sqrt_trace_m},
+          {"tri_valid_ceiling_pct", SummaryJson(r.valid_ceiling_pct)}};
 }
 
 }  // namespace datri::trainer

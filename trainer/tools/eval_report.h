@@ -15,6 +15,8 @@ struct TableRow {
   int n = 0;
   estimator::AggregateMetrics metrics;
   double mean_sqrt_trace_m = 0.0;
+  // EvalResult::valid_ceiling_pct over episodes, clipped as tri_valid_pct is, so they compare.
+  estimator::MetricSummary valid_ceiling_pct;
 };
 
 // The RMSE cell: mean ± std over the episodes with a valid triangulation, or "–" when no

@@ -395,6 +395,75 @@ TEST(VectorEnv, SaveLoadStateContinuesBitIdentically) {
   EXPECT_EQ(after, before);
 }
 
+// The validity ceiling counts the estimator's held records whose miss draw did not fall. The
+// draws do not depend on the geometry, and the two agents' draws are independent, so whatever the
+// actions its rate is (1 - p)^2 (Bernoulli reference), while validity, which also needs the target
+// in view, never passes it. Random actions lose the target often, the scripted baseline rarely.
+TEST(VectorEnv, ValidityCeilingIsSetByTheMissDrawsWhateverThePolicy) {
+  EnvConfig cfg = FullDifficulty();
+  const double p = 0.3;
+  cfg.agent.detection.miss_probability = p;
+  const int worlds = 64, steps = 600;
+  struct Rates {
+    double ceiling = 0.0, visible = 0.0, valid = 0.0;
+  };
+  auto run = [&](bool scripted) {
+    VectorEnv env(cfg, worlds, 2);
+    Buffers b(env);
+    env.Reset(7, b.obs.data(), b.state.data());
+    Rng rng(11);
+    Rates r;
+    int violations = 0;
+    for (int k = 0; k < steps; ++k) {
+      if (scripted)
+        env.ScriptedActions(agents::ScriptedConfig{}, b.actions.data());
+      else
+        RandomActions(rng, b.actions);
+      env.Step(b.actions.data(), b.Out());
+      for (int e = 0; e < worlds; ++e) {
+        const StepMetrics& m = env.LastStep(e);
+        r.ceiling += m.valid_ceiling;
+        r.visible += m.visible;
+        r.valid += m.tri_valid;
+        violations += (m.visible && !m.valid_ceiling) ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(violations, 0) << "a step with two detections above the ceiling";
+    const double n = double(worlds) * steps;
+    return Rates{r.ceiling / n, r.visible / n, r.valid / n};
+  };
+  const Rates random = run(false), scripted = run(true);
+  // 38 400 steps, held records repeat for a few steps: standard error about 0.005.
+  const double expected = (1.0 - p) * (1.0 - p);
+  EXPECT_NEAR(random.ceiling, expected, 0.025);
+  EXPECT_NEAR(scripted.ceiling, expected, 0.025);
+  EXPECT_LT(random.visible, random.ceiling - 0.1);
+  EXPECT_GT(scripted.valid, scripted.ceiling - 0.02);
+  EXPECT_LE(scripted.valid, scripted.ceiling);
+}
+
+// Per episode, the evaluation's ceiling bounds its validity, and the scripted baseline at the
+// default detector sits within a few tenths of a point of it (the first step of an episode has no
+// estimate yet).
+TEST(ScriptedBaseline, ValidityReachesTheDetectorCeiling) {
+  VectorEnv env(FullDifficulty(), 16, 2);
+  ScriptedEvalPolicy scripted;
+  EvalOptions opt;
+  opt.episodes = 32;
+  opt.seed = 3;
+  const EvalResult r = Evaluate(env, scripted, opt);
+  const auto& eps = r.episodes.episodes();
+  ASSERT_EQ(r.valid_ceiling_pct.size(), eps.size());
+  double valid = 0.0, ceiling = 0.0;
+  for (std::size_t i = 0; i < eps.size(); ++i) {
+    EXPECT_LE(eps[i].tri_valid_pct, r.valid_ceiling_pct[i] + 1e-9) << "episode " << i;
+    valid += eps[i].tri_valid_pct / eps.size();
+    ceiling += r.valid_ceiling_pct[i] / eps.size();
+  }
+  EXPECT_NEAR(ceiling, 100.0 * 0.95 * 0.95, 1.0);
+  EXPECT_GT(valid, ceiling - 0.5);
+}
+
 // The scripted baseline localises a stationary target at full noise and delay with a valid
 // triangulation most of the time. Measured at this seed: tri valid 90.5%, RMSE 1.41 m (32 episodes;
 // datri-eval --config <stationary> --episodes 32 --envs 16 --seed 2024 gives the same row).

@@ -1,5 +1,6 @@
 #include "trainer/core/env/evaluate.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -62,6 +63,7 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
   for (int e = 0; e < options.episodes % n; ++e) ++quota[e];
   std::vector<double> sum_sqrt_trace(n, 0.0);
   std::vector<int> valid_count(n, 0);
+  std::vector<int> ceiling_count(n, 0), step_count(n, 0);
 
   EvalResult result;
   result.profile = estimator::TimestepProfile(env.config().EpisodeSteps());
@@ -83,6 +85,8 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
           sum_sqrt_trace[e] += m.sqrt_trace_m;
           ++valid_count[e];
         }
+        ceiling_count[e] += m.valid_ceiling ? 1 : 0;
+        ++step_count[e];
         if (options.trace && e < options.trace_worlds && episode_index[e] < options.trace_episodes) {
           TraceRow row;
           row.world = e;
@@ -103,8 +107,10 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
       result.episodes.Add(env.LastEpisode(e));
       result.mean_sqrt_trace.push_back(valid_count[e] ? sum_sqrt_trace[e] / valid_count[e] : 0.0);
       result.end_reasons.push_back(m.end);
+      result.valid_ceiling_pct.push_back(100.0 * ceiling_count[e] / std::max(step_count[e], 1));
       sum_sqrt_trace[e] = 0.0;
       valid_count[e] = 0;
+      ceiling_count[e] = step_count[e] = 0;
       ++done[e];
       ++finished;
     }

@@ -85,6 +85,10 @@ struct EvalResult {
   estimator::MetricsAggregator episodes;
   estimator::TimestepProfile profile{1};
   std::vector<double> mean_sqrt_trace;  // per episode, over valid steps
+  // Per episode, 100 * (steps with StepMetrics::valid_ceiling) / steps: the tri valid that the
+  // detector's random misses leave to any policy on the same episode (the draws do not depend
+  // on the actions), so tri_valid_pct <= valid_ceiling_pct episode by episode.
+  std::vector<double> valid_ceiling_pct;
   std::vector<EndReason> end_reasons;   // per episode
   std::int64_t steps = 0;               // world steps simulated
   double wall_s = 0.0;

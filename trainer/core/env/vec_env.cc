@@ -85,6 +85,7 @@ struct VectorEnv::World {
   std::array<agents::AgentView, kMaxAgents> clean_view{};  // clean path (privileged reward)
   estimator::TriangulationResult estimate;
   int estimator_detections = 0;
+  int estimator_not_missed = 0;  // StepMetrics::valid_ceiling; set by every Perceive, not saved
 
   std::vector<agents::FrameStack> stacks;
   std::vector<float> frame;
@@ -334,13 +335,16 @@ void VectorEnv::Perceive(World& w) {
   }
 
   std::array<estimator::CameraObservation, kMaxAgents> cams;
-  int k = 0;
+  int k = 0, not_missed = 0;
   for (int src = 0; src < n; ++src) {
     const Stream& s = w.to_estimator[src];
-    if (s.has_data() && agents::HasDetection(s.held().noisy))
+    if (!s.has_data()) continue;
+    if (s.held().noisy.miss_drawn < 0.5) ++not_missed;
+    if (agents::HasDetection(s.held().noisy))
       cams[k++] = agents::CameraObservationFromRecord(s.held().noisy, c.agent.camera);
   }
   w.estimator_detections = k;
+  w.estimator_not_missed = not_missed;
   w.estimate = estimator::Triangulate(std::span<const estimator::CameraObservation>(cams.data(), k),
                                       c.estimator, estimator::CovarianceModel::kMultiSource);
 }
@@ -434,6 +438,7 @@ void VectorEnv::StepWorld(World& w, const float* actions, float* obs, float* sta
   m.step = w.step;
   m.tri_valid = w.estimate.valid;
   m.visible = w.estimator_detections >= 2;
+  m.valid_ceiling = w.estimator_not_missed >= 2;
   m.error_m = w.estimate.valid ? (w.estimate.p_WT - p_T).norm() : 0.0;
   m.sqrt_trace_m = w.estimate.valid ? w.estimate.sqrt_trace : 0.0;
   m.collisions = collisions;

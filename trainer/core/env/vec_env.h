@@ -45,6 +45,10 @@ struct StepMetrics {
   int step = 0;                     // steps since the episode start, after this step
   bool tri_valid = false;           // the estimator's triangulation is valid
   bool visible = false;             // >= 2 valid detections held by the estimator
+  // >= 2 records held by the estimator whose detector miss draw did not fall: the step a policy
+  // keeping the target in every view, big enough and in range could have made valid. visible
+  // (and so tri_valid) implies it; the miss draws do not depend on the actions.
+  bool valid_ceiling = false;
   double error_m = 0.0;             // |p_est - p_WT| when tri_valid
   double sqrt_trace_m = 0.0;        // sqrt(tr Sigma_X), multi-source, when tri_valid
   int collisions = 0;               // agent pairs closer than d_min this step
