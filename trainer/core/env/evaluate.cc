@@ -63,7 +63,7 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
   for (int e = 0; e < options.episodes % n; ++e) ++quota[e];
   std::vector<double> sum_sqrt_trace(n, 0.0);
   std::vector<int> valid_count(n, 0);
-  std::vector<int> ceiling_count(n, 0), step_count(n, 0);
+  std::vector<int> ceiling_count(n, 0);
 
   EvalResult result;
   result.profile = estimator::TimestepProfile(env.config().EpisodeSteps());
@@ -86,7 +86,6 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
           ++valid_count[e];
         }
         ceiling_count[e] += m.valid_ceiling ? 1 : 0;
-        ++step_count[e];
         if (options.trace && e < options.trace_worlds && episode_index[e] < options.trace_episodes) {
           TraceRow row;
           row.world = e;
@@ -104,13 +103,14 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
       start[e] = 1;
       ++episode_index[e];
       if (!counting) continue;
-      result.episodes.Add(env.LastEpisode(e));
+      const estimator::EpisodeMetrics& episode = env.LastEpisode(e);
+      result.episodes.Add(episode);
       result.mean_sqrt_trace.push_back(valid_count[e] ? sum_sqrt_trace[e] / valid_count[e] : 0.0);
       result.end_reasons.push_back(m.end);
-      result.valid_ceiling_pct.push_back(100.0 * ceiling_count[e] / std::max(step_count[e], 1));
+      result.valid_ceiling_pct.push_back(100.0 * ceiling_count[e] / std::max(episode.steps, 1));
       sum_sqrt_trace[e] = 0.0;
       valid_count[e] = 0;
-      ceiling_count[e] = step_count[e] = 0;
+      ceiling_count[e] = 0;
       ++done[e];
       ++finished;
     }
