@@ -27,3 +27,9 @@ add_executable(node_clock_test node_clock_test.cc)
 datri_target_defaults(node_clock_test)
 target_link_libraries(node_clock_test PRIVATE datri_node_runtime GTest::gtest_main)
 gtest_discover_tests(node_clock_test PROPERTIES LABELS unit)
+
+# The state/detection pairing every pairing node uses (idl/runtime/pairing.h), by hand.
+add_executable(pairing_test pairing_test.cc)
+datri_target_defaults(pairing_test)
+target_link_libraries(pairing_test PRIVATE datri_node_runtime GTest::gtest_main)
+gtest_discover_tests(pairing_test PROPERTIES LABELS unit)
