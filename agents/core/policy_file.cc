@@ -1,10 +1,14 @@
 #include "agents/core/policy_file.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "agents/core/base/crc32.h"
 
 namespace datri::agents {
 namespace {
@@ -23,6 +27,33 @@ void AppendU32(std::string& out, std::uint32_t v) {
 
 [[noreturn]] void Fail(std::string_view source, const std::string& what) {
   throw std::runtime_error("policy file " + std::string(source) + ": " + what);
+}
+
+std::string Hex(std::uint32_t v) {
+  char buf[11];
+  std::snprintf(buf, sizeof buf, "0x%08x", v);
+  return buf;
+}
+
+// The bytes before the CRC-32 trailer, after checking it.
+std::string_view CheckedBody(std::string_view bytes, std::string_view source) {
+  if (bytes.size() < 20)
+    Fail(source, "truncated: " + std::to_string(bytes.size()) +
+                     " bytes, shorter than the preamble and the checksum");
+  const std::string_view body = bytes.substr(0, bytes.size() - 4);
+  const std::uint32_t stored = ReadU32(bytes.data() + body.size());
+  const std::uint32_t computed = Crc32(body);
+  if (stored != computed)
+    Fail(source, "checksum mismatch (stored " + Hex(stored) + ", computed " + Hex(computed) +
+                     "): the file is corrupted or truncated");
+  return body;
+}
+
+void CheckFinite(const std::vector<float>& values, std::string_view what,
+                 std::string_view source) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      Fail(source, std::string(what) + " has a non-finite value at index " + std::to_string(i));
 }
 
 template <typename T>
@@ -49,9 +80,11 @@ PolicyFile ParsePolicyFile(std::string_view bytes, std::string_view source) {
   if (std::memcmp(bytes.data(), kPolicyMagic, 8) != 0)
     Fail(source, "bad magic (not a datri policy file; expected \"DATRIPOL\")");
   const std::uint32_t version = ReadU32(bytes.data() + 8);
-  if (version != kPolicyFormatVersion)
+  if (version != kPolicyFormatVersion && version != kPolicyFormatWithoutChecksum)
     Fail(source, "unsupported format version " + std::to_string(version) + " (this reader reads " +
+                     std::to_string(kPolicyFormatWithoutChecksum) + " and " +
                      std::to_string(kPolicyFormatVersion) + ")");
+  if (version == kPolicyFormatVersion) bytes = CheckedBody(bytes, source);
   const std::uint32_t header_len = ReadU32(bytes.data() + 12);
   if (16ull + header_len > bytes.size())
     Fail(source, "truncated: header of " + std::to_string(header_len) + " bytes runs past the end");
@@ -83,6 +116,8 @@ PolicyFile ParsePolicyFile(std::string_view bytes, std::string_view source) {
       Fail(source, "obs_normalization mean/std have " + std::to_string(f.obs_mean.size()) + "/" +
                        std::to_string(f.obs_std.size()) + " entries, expected obs_dim " +
                        std::to_string(f.obs_dim));
+    CheckFinite(f.obs_mean, "obs_normalization mean", source);
+    CheckFinite(f.obs_std, "obs_normalization std", source);
     for (float s : f.obs_std)
       if (!(s > 0.0f)) Fail(source, "obs_normalization std has a non-positive entry");
   }
@@ -106,6 +141,7 @@ PolicyFile ParsePolicyFile(std::string_view bytes, std::string_view source) {
                        std::to_string(data_size));
     t.data.resize(count);
     std::memcpy(t.data.data(), bytes.data() + data_start + offset, nbytes);
+    CheckFinite(t.data, "tensor '" + t.name + "'", source);
     data_end = std::max<std::size_t>(data_end, offset + nbytes);
     f.tensors.push_back(std::move(t));
   }
@@ -152,6 +188,7 @@ std::string SerializePolicyFile(const PolicyFile& f) {
   out += header;
   for (const auto& t : f.tensors)
     out.append(reinterpret_cast<const char*>(t.data.data()), t.data.size() * sizeof(float));
+  AppendU32(out, Crc32(out));
   return out;
 }
 

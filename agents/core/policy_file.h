@@ -10,8 +10,10 @@
 //      "obs_normalization": null | {"mean": [O], "std": [O], "clip": c},
 //      "config_hash": "16 hex digits", "policy_version": n,
 //      "tensors": [{"name": "...", "shape": [..], "offset": bytes from data start}, ...]}
-//   then the data section: raw float32 tensors, row-major, at their offsets; the file ends at
-//   the end of the last tensor.
+//   then the data section: raw float32 tensors, row-major, at their offsets, ending at the end
+//   of the last tensor;
+//   then (format 2) 4 bytes: uint32 CRC-32 (IEEE) of every byte before it.
+// Format 1 (no checksum) is still read. Every value must be finite.
 // Tensors: encoder.{i}.weight [out, in], encoder.{i}.bias [out] for i < K (activation after each);
 // gru only: gru.weight_ih [3H, in], gru.weight_hh [3H, H], gru.bias_ih [3H], gru.bias_hh [3H]
 // (gate order r, z, n as in torch); head.weight [7, last], head.bias [7]; log_std [7].
@@ -25,7 +27,8 @@
 namespace datri::agents {
 
 inline constexpr char kPolicyMagic[8] = {'D', 'A', 'T', 'R', 'I', 'P', 'O', 'L'};
-inline constexpr std::uint32_t kPolicyFormatVersion = 1;
+inline constexpr std::uint32_t kPolicyFormatVersion = 2;       // written
+inline constexpr std::uint32_t kPolicyFormatWithoutChecksum = 1;  // still read
 
 struct PolicyTensor {
   std::string name;

@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "agents/core/base/crc32.h"
 #include "agents/core/base/rng.h"
 #include "agents/core/policy.h"
 #include "agents/core/policy_file.h"
@@ -103,6 +105,13 @@ TEST(PolicyFile, RoundTripAndGruForwardMatchesScalarReference) {
   }
 }
 
+// `body` with the format-2 trailer: its CRC-32, little-endian.
+std::string Seal(std::string body) {
+  const std::uint32_t crc = Crc32(body);
+  for (int i = 0; i < 4; ++i) body.push_back(static_cast<char>((crc >> (8 * i)) & 0xFF));
+  return body;
+}
+
 std::string LoadError(const std::string& bytes) {
   try {
     Policy::FromFile(ParsePolicyFile(bytes, "test.pol"), "test.pol");
@@ -122,14 +131,15 @@ TEST(PolicyFile, ErrorsNameWhatIsWrong) {
   bad[0] = 'X';
   EXPECT_TRUE(has(LoadError(bad), "bad magic")) << LoadError(bad);
   bad = good;
-  bad[8] = 2;  // format version 2
-  EXPECT_TRUE(has(LoadError(bad), "unsupported format version 2")) << LoadError(bad);
-  EXPECT_TRUE(has(LoadError(good.substr(0, good.size() - 5)), "truncated"));
-  EXPECT_TRUE(has(LoadError(good.substr(0, 40)), "truncated"));
-  EXPECT_TRUE(has(LoadError(good.substr(0, 10)), "truncated"));
-  EXPECT_TRUE(has(LoadError(good + "xyz"), "trailing"));
+  bad[8] = 3;  // format version 3
+  EXPECT_TRUE(has(LoadError(bad), "unsupported format version 3")) << LoadError(bad);
   EXPECT_TRUE(has(LoadError(bad), "policy file test.pol:")) << LoadError(bad);
-
+  // The structure behind an intact checksum: each file below is resealed with a valid trailer.
+  const std::string body = good.substr(0, good.size() - 4);
+  EXPECT_TRUE(has(LoadError(Seal(body.substr(0, body.size() - 5))), "truncated"));
+  EXPECT_TRUE(has(LoadError(Seal(body.substr(0, 40))), "truncated"));
+  EXPECT_TRUE(has(LoadError(good.substr(0, 10)), "truncated"));
+  EXPECT_TRUE(has(LoadError(Seal(body + "xyz")), "trailing"));
   PolicyFile f = SmallGru(1);
   for (auto& t : f.tensors)
     if (t.name == "gru.weight_ih") {
@@ -151,6 +161,57 @@ TEST(PolicyFile, ErrorsNameWhatIsWrong) {
   f.obs_std.push_back(1.0f);
   EXPECT_TRUE(has(LoadError(SerializePolicyFile(f)), "obs_layout dims sum to 3, obs_dim is 4"));
   EXPECT_THROW(Policy::Load("/nonexistent/x.pol"), std::runtime_error);
+}
+
+// The CRC-32 of the standard check string, as every CRC-32/IEEE implementation gives it, and
+// the same in two pieces.
+TEST(Crc32, MatchesTheStandardCheckValue) {
+  EXPECT_EQ(Crc32("123456789"), 0xCBF43926u);
+  EXPECT_EQ(Crc32("6789", Crc32("12345")), 0xCBF43926u);
+  EXPECT_EQ(Crc32(""), 0u);
+}
+
+TEST(PolicyFile, AFlippedBitAnywhereIsACorruptedFile) {
+  const std::string good = SerializePolicyFile(SmallGru(1));
+  ASSERT_EQ(good.substr(8, 4), std::string("\x02\0\0\0", 4));  // written as format 2
+  // Every byte of the header and data (the magic and version fail before the checksum).
+  for (std::size_t i = 12; i < good.size(); ++i) {
+    std::string bad = good;
+    bad[i] = static_cast<char>(bad[i] ^ (1 << (i % 8)));
+    const std::string err = LoadError(bad);
+    ASSERT_NE(err.find("checksum mismatch"), std::string::npos) << "byte " << i << ": " << err;
+  }
+  EXPECT_NE(LoadError(good.substr(0, good.size() - 1)).find("checksum mismatch"),
+            std::string::npos);
+}
+
+TEST(PolicyFile, FormatOneWithoutChecksumStillLoads) {
+  const std::string good = SerializePolicyFile(SmallGru(1));
+  std::string v1 = good.substr(0, good.size() - 4);
+  v1[8] = 1;
+  EXPECT_EQ(LoadError(v1), "");
+  const PolicyFile a = ParsePolicyFile(v1), b = ParsePolicyFile(good);
+  ASSERT_EQ(a.tensors.size(), b.tensors.size());
+  for (std::size_t k = 0; k < a.tensors.size(); ++k) EXPECT_EQ(a.tensors[k].data, b.tensors[k].data);
+}
+
+TEST(PolicyFile, NonFiniteValuesAreRefusedByName) {
+  PolicyFile f = SmallGru(1);
+  f.tensors[1].data[0] = std::numeric_limits<float>::quiet_NaN();
+  const std::string nan_err = LoadError(SerializePolicyFile(f));
+  EXPECT_NE(nan_err.find("tensor '" + f.tensors[1].name + "' has a non-finite value at index 0"),
+            std::string::npos)
+      << nan_err;
+  f = SmallGru(1);
+  f.tensors.back().data[2] = std::numeric_limits<float>::infinity();
+  EXPECT_NE(LoadError(SerializePolicyFile(f)).find("non-finite value at index 2"),
+            std::string::npos);
+  f = SmallGru(1);
+  ASSERT_FALSE(f.obs_mean.empty());
+  f.obs_mean[0] = std::numeric_limits<float>::quiet_NaN();
+  // JSON has no NaN: the writer puts null there, which the reader refuses by the field's name.
+  const std::string mean_err = LoadError(SerializePolicyFile(f));
+  EXPECT_NE(mean_err.find("'mean'"), std::string::npos) << mean_err;
 }
 
 // An MLP policy (no hidden state) with identity normalisation against a scalar reference.
