@@ -4,16 +4,72 @@
 
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
 
+#include "agents/core/base/crc32.h"
 #include "agents/core/base/rng.h"
 
 namespace datri::trainer {
 namespace {
 
 constexpr int kCheckpointFormat = 1;
+
+// The file: an 8-byte magic, a uint32 container version, the uint32 CRC-32 of the rest (all
+// little-endian), then torch's archive (a zip). A bare zip (before the container) still loads;
+// torch itself checks no checksum, so a flipped byte resumed as if the file were intact.
+constexpr char kSealMagic[8] = {'D', 'A', 'T', 'R', 'I', 'C', 'K', 'P'};
+constexpr std::uint32_t kSealVersion = 1;
+constexpr std::size_t kSealHeader = 16;
+
+std::uint32_t ReadU32(const char* p) {
+  std::uint32_t v = 0;
+  for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(p[i]);
+  return v;
+}
+
+void AppendU32(std::string& out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+
+std::string Hex(std::uint32_t v) {
+  char buf[11];
+  std::snprintf(buf, sizeof buf, "0x%08x", v);
+  return buf;
+}
+
+std::string Seal(const std::string& archive) {
+  std::string out(kSealMagic, sizeof kSealMagic);
+  AppendU32(out, kSealVersion);
+  AppendU32(out, Crc32(archive));
+  return out + archive;
+}
+
+// The torch archive inside the file at path, after checking its checksum.
+std::string UnsealedArchive(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("checkpoint " + path + ": cannot open");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  std::string bytes = std::move(ss).str();
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error("checkpoint " + path + ": " + what);
+  };
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "PK\x03\x04") == 0) return bytes;  // no container
+  if (bytes.size() < kSealHeader || bytes.compare(0, 8, kSealMagic, 8) != 0)
+    fail("not a datri checkpoint (no DATRICKP magic, and not a torch archive)");
+  if (ReadU32(bytes.data() + 8) != kSealVersion)
+    fail("unsupported container version " + std::to_string(ReadU32(bytes.data() + 8)));
+  const std::uint32_t stored = ReadU32(bytes.data() + 12);
+  const std::uint32_t computed = Crc32(std::string_view(bytes).substr(kSealHeader));
+  if (stored != computed)
+    fail("checksum mismatch (stored " + Hex(stored) + ", computed " + Hex(computed) +
+         "): the file is corrupted or truncated");
+  return bytes.substr(kSealHeader);
+}
 
 torch::Tensor DoublesTensor(const std::vector<double>& v) {
   return torch::tensor(v, torch::kFloat64);
@@ -114,15 +170,23 @@ void SaveCheckpoint(const Learner& ln, const RolloutCollector* rollout, const st
   const std::vector<std::uint8_t> eb(env_bytes.begin(), env_bytes.end());
   ar.write("env_state_valid", torch::tensor(std::vector<int64_t>{has_env ? 1 : 0}, torch::kInt64));
   ar.write("env_state", VecTensor(eb, torch::kUInt8));
+  std::ostringstream archive;
+  ar.save_to(archive);
   const std::string tmp = path + ".tmp";
-  ar.save_to(tmp);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << Seal(std::move(archive).str());
+    out.close();
+    if (!out) throw std::runtime_error("checkpoint: cannot write " + tmp);
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("checkpoint: cannot rename " + tmp + " to " + path);
 }
 
 bool LoadCheckpoint(Learner& ln, RolloutCollector* rollout, const std::string& path) {
   torch::serialize::InputArchive ar;
-  ar.load_from(path);
+  std::istringstream archive(UnsealedArchive(path));
+  ar.load_from(archive);
   const std::vector<double> cnt = CheckedCounters(ar, ln, path);
   CheckSameShapes(ArchiveConfig(ar), ln.cfg, path);
   torch::serialize::InputArchive a_ar, c_ar, ao_ar, co_ar;

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tests/unit/trainer/toy_env.h"
@@ -111,6 +113,65 @@ TEST(Checkpoint, ResumeReproducesTheUninterruptedRun) {
     EXPECT_NE(std::string(e.what()).find("gru_hidden"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+std::string LoadError(Trainer& t, const std::string& path) {
+  try {
+    t.LoadCheckpoint(path);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A flipped byte anywhere after the container's magic is refused by its checksum (torch's zip
+// reader alone resumed from such a file), and a bare torch archive, as written before the
+// container, still loads and resumes the run.
+TEST(Checkpoint, ACorruptedFileIsRefusedAndABareArchiveStillLoads) {
+  const std::string path = TempPath("ckpt_seal"), other = TempPath("ckpt_seal_bad");
+  ToyPointMassEnv env_a(SmallEnv());
+  Trainer a(SmallConfig(), env_a);
+  a.RunUpdate();
+  a.SaveCheckpoint(path);
+  const std::string good = ReadBytes(path);
+  ASSERT_EQ(good.substr(0, 8), "DATRICKP");
+  for (std::size_t i : {std::size_t{8}, std::size_t{12}, std::size_t{16}, std::size_t{200},
+                        good.size() / 2, good.size() - 1}) {
+    SCOPED_TRACE(i);
+    std::string bad = good;
+    bad[i] = static_cast<char>(bad[i] ^ 0x10);
+    WriteBytes(other, bad);
+    ToyPointMassEnv env(SmallEnv());
+    Trainer t(SmallConfig(), env);
+    const std::string err = LoadError(t, other);
+    EXPECT_TRUE(err.find(i == 8 ? "unsupported container version" : "checksum mismatch") !=
+                std::string::npos)
+        << err;
+  }
+  WriteBytes(other, good.substr(0, good.size() - 100));
+  ToyPointMassEnv env_t(SmallEnv());
+  Trainer truncated(SmallConfig(), env_t);
+  EXPECT_NE(LoadError(truncated, other).find("checksum mismatch"), std::string::npos);
+  WriteBytes(other, "not a checkpoint at all");
+  EXPECT_NE(LoadError(truncated, other).find("not a datri checkpoint"), std::string::npos);
+
+  WriteBytes(other, good.substr(16));  // the bare zip inside
+  ToyPointMassEnv env_b(SmallEnv());
+  Trainer b(SmallConfig(), env_b);
+  EXPECT_EQ(LoadError(b, other), "");
+  EXPECT_EQ(b.ActorParameters(), a.ActorParameters());
+  EXPECT_EQ(b.num_updates(), 1);
+  std::filesystem::remove(path);
+  std::filesystem::remove(other);
 }
 
 // Fine-tuning from a policy file (datri-train --init-policy): the critic warm-up keeps the file's
