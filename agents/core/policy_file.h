@@ -34,6 +34,8 @@ struct PolicyTensor {
   std::string name;
   std::vector<std::int64_t> shape;
   std::vector<float> data;  // row-major, product(shape) values
+
+  bool operator==(const PolicyTensor&) const = default;
 };
 
 struct PolicyObsField {

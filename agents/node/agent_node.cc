@@ -13,6 +13,7 @@
 #include "agents/core/scripted_policy.h"
 #include "agents/world/global_state.h"
 #include "agents/world/seeds.h"
+#include "idl/runtime/policy_weights.h"
 
 namespace datri::agents {
 
@@ -100,31 +101,17 @@ void AgentNode::ApplyWeights() {
     for (auto& w : weights_sub_->Take()) pending_weights_ = std::move(w);
   }
   if (!pending_weights_ || !policy_) return;
-  PolicyFile f = policy_file_;
-  for (const bus::Tensor& t : pending_weights_->tensors) {
-    bool found = false;
-    for (PolicyTensor& p : f.tensors)
-      if (p.name == t.name) {
-        if (p.data.size() != t.data.size()) {
-          spdlog::warn("PolicyWeights v{}: tensor {} has {} values, expected {}; ignored",
-                       pending_weights_->version, t.name, t.data.size(), p.data.size());
-          pending_weights_.reset();
-          return;
-        }
-        p.data = t.data;
-        found = true;
-      }
-    if (!found) {
-      spdlog::warn("PolicyWeights v{}: unknown tensor {}; ignored", pending_weights_->version, t.name);
-      pending_weights_.reset();
-      return;
-    }
-  }
-  f.policy_version = static_cast<std::int64_t>(pending_weights_->version);
-  policy_ = Policy::FromFile(f, "PolicyWeights");
-  policy_file_ = std::move(f);
-  spdlog::info("applied policy version {}", pending_weights_->version);
+  runtime::WeightsCheck c = runtime::CheckPolicyWeights(policy_file_, *pending_weights_);
   pending_weights_.reset();
+  if (c.verdict == runtime::WeightsVerdict::kSame) return;
+  if (c.verdict != runtime::WeightsVerdict::kApply) {
+    ++rejected_;
+    spdlog::warn("{}; ignored", c.why);
+    return;
+  }
+  policy_ = Policy::FromFile(c.file, "PolicyWeights");
+  policy_file_ = std::move(c.file);
+  spdlog::info("applied policy version {}", policy_file_.policy_version);
 }
 
 void AgentNode::StartEpisode(const bus::Episode& ep) {

@@ -89,7 +89,9 @@ TrainerNode::TrainerNode(const runtime::Scenario& scenario, const TrainerNodeOpt
       fresh.obs_mean = file.obs_mean;
       fresh.obs_std = file.obs_std;
       fresh.obs_clip = file.obs_clip;
-      fresh.policy_version = 0;
+      // A new weight set: a new version, above the one the agents hold (they refuse older
+      // versions and the held version with other weights).
+      fresh.policy_version = file.policy_version + 1;
       trainer_->LoadActor(fresh);
     } else {
       trainer_->LoadActor(file);

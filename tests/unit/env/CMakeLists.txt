@@ -33,3 +33,9 @@ add_executable(pairing_test pairing_test.cc)
 datri_target_defaults(pairing_test)
 target_link_libraries(pairing_test PRIVATE datri_node_runtime GTest::gtest_main)
 gtest_discover_tests(pairing_test PROPERTIES LABELS unit)
+
+# The agent's check of received policy weights (idl/runtime/policy_weights.h), by hand.
+add_executable(policy_weights_test policy_weights_test.cc)
+datri_target_defaults(policy_weights_test)
+target_link_libraries(policy_weights_test PRIVATE datri_node_runtime GTest::gtest_main)
+gtest_discover_tests(policy_weights_test PROPERTIES LABELS unit)
