@@ -4,6 +4,10 @@ add_library(datri_base INTERFACE)
 target_include_directories(datri_base INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(datri_base INTERFACE Eigen3::Eigen yaml-cpp)
 
+# datri_progress: the progress line of long jobs (datri-eval, datri-launch).
+add_library(datri_progress base/progress.cc)
+datri_target_defaults(datri_progress)
+
 # datri_agents_core: frames, agent state, configuration, body/gimbal/zoom dynamics, camera
 # model and the simulated detector.
 add_library(datri_agents_core

@@ -14,3 +14,9 @@ add_executable(agents_task_test record_noise_calibration_test.cc reward_test.cc)
 datri_target_defaults(agents_task_test)
 target_link_libraries(agents_task_test PRIVATE datri_agents_task GTest::gtest_main)
 gtest_discover_tests(agents_task_test PROPERTIES LABELS unit)
+
+# The progress line's arithmetic and output, on an injected clock.
+add_executable(agents_base_progress_test progress_test.cc)
+datri_target_defaults(agents_base_progress_test)
+target_link_libraries(agents_base_progress_test PRIVATE datri_progress GTest::gtest_main)
+gtest_discover_tests(agents_base_progress_test PROPERTIES LABELS unit)
