@@ -1,6 +1,8 @@
 // datri-train: trains the shared MAPPO policy on the vectorized environment under a step and/or
 // wall-clock budget, with the paper's curriculum, checkpoints, training curves (CSV) and the
-// exported policy file. `--benchmark` measures training throughput instead (no files written).
+// exported policy file. A run needs a budget, or --forever to train until Ctrl-C (which, like
+// SIGTERM, ends the run after the update under way and saves the checkpoint and the policy).
+// `--benchmark` measures training throughput instead (no files written).
 #include "agents/core/base/cli.h"
 #include <unistd.h>
 
@@ -51,6 +53,7 @@ struct Args {
   int snapshot_every = 0;
   long long seed = -1;
   bool no_tty = false;
+  bool forever = false;
   double curriculum_fit = -1.0;
   // benchmark
   bool benchmark = false;
@@ -101,6 +104,10 @@ std::vector<std::string> Assignments(const Args& a) {
   if (a.torch_threads > 0) set("trainer.num_threads", a.torch_threads);
   if (a.steps >= 0) set("run.steps", a.steps);
   if (a.wall_s >= 0) set("run.wall_s", a.wall_s);
+  if (a.forever) {
+    set("run.steps", 0);
+    set("run.wall_s", 0);
+  }
   if (a.checkpoint_every >= 0) set("run.checkpoint_every", a.checkpoint_every);
   if (a.seed >= 0) set("trainer.seed", a.seed);
   return sets;
@@ -203,7 +210,8 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
                tf.run.wall_s > 0 ? fmt::format("{:.0f}", tf.run.wall_s) : std::string("unbounded"),
                a.out);
   if (tf.run.steps <= 0 && tf.run.wall_s <= 0)
-    spdlog::warn("no budget set (--steps / --wall): training runs until interrupted (Ctrl-C)");
+    spdlog::info("no budget (--forever): training runs until Ctrl-C or SIGTERM, which end it "
+                 "after the update under way and save the checkpoint and the policy");
 
   const bool tty = !a.no_tty && isatty(fileno(stderr));
   const auto t0 = std::chrono::steady_clock::now();
@@ -352,6 +360,11 @@ int main(int argc, char** argv) {
   app.add_option("--curriculum-fit", a.curriculum_fit,
                  "set env.curriculum.step_scale so the last ramp ends at this fraction of the "
                  "--steps budget (needs a step budget)")->check(CLI::Range(0.01, 1.0));
+  app.add_flag("--forever", a.forever,
+               "no budget: train until Ctrl-C or SIGTERM, which end the run after the update "
+               "under way and save checkpoint.pt and policy.datri")
+      ->excludes("--steps")
+      ->excludes("--wall");
   app.add_flag("--no-tty", a.no_tty, "log lines instead of the updating progress line");
   app.add_flag("--benchmark", a.benchmark, "measure training throughput and its breakdown");
   app.add_option("--bench-envs", a.bench_envs, "worlds per benchmark case")->delimiter(',');
@@ -377,6 +390,12 @@ int main(int argc, char** argv) {
     if (a.benchmark) {
       if (a.bench_envs.empty()) a.bench_envs = {1024, 4096};
       return Benchmark(tf, a);
+    }
+    if (tf.run.steps <= 0 && tf.run.wall_s <= 0 && !a.forever) {
+      std::fprintf(stderr, "datri-train: error: no budget: give --steps N (global steps) or --wall "
+                           "SECONDS, or run.steps / run.wall_s in the --config file; --forever "
+                           "trains until Ctrl-C (which saves the checkpoint and the policy)\n");
+      return datri::kUsageErrorExit;
     }
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);

@@ -55,6 +55,10 @@ if(DATRI_WITH_TORCH)
   add_test(NAME trainer_datri_train_tool
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/datri_train_tool_test.sh $<TARGET_FILE:datri-train>)
   set_tests_properties(trainer_datri_train_tool PROPERTIES LABELS unit TIMEOUT 120)
+  # A run without a budget is refused (exit 2); --forever ends at Ctrl-C with its files saved.
+  add_test(NAME trainer_datri_train_budget
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/datri_train_budget_test.sh $<TARGET_FILE:datri-train>)
+  set_tests_properties(trainer_datri_train_budget PROPERTIES LABELS unit TIMEOUT 120)
   add_test(NAME trainer_train_all_tool
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_all_tool_test.sh
                    ${PROJECT_SOURCE_DIR}/trainer/tools/train_all.sh $<TARGET_FILE_DIR:datri-train>)
