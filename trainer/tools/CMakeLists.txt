@@ -4,7 +4,7 @@ target_link_libraries(datri_eval_report PUBLIC datri_env nlohmann_json::nlohmann
 
 add_executable(datri-eval datri_eval.cc)
 datri_target_defaults(datri-eval)
-target_link_libraries(datri-eval PRIVATE datri_eval_report CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(datri-eval PRIVATE datri_eval_report datri_progress CLI11::CLI11 spdlog::spdlog)
 
 # The run file of datri-train and the torch-free parts of a run (config, timed env, curves).
 add_library(datri_train_run train_run.cc)

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "agents/core/base/progress.h"
 #include "agents/core/base/yaml_config.h"
 #include "agents/core/base/yaml_override.h"
 #include "agents/world/env_config.h"
@@ -124,22 +126,20 @@ int WriteComparison(const Args& a) {
   return 0;
 }
 
-void Progress(int done, int total, bool tty) {
-  static int last = -1;
-  if (!tty || done == last) return;
-  last = done;
-  std::fprintf(stderr, "\r  episodes %d/%d (%.0f%%)", done, total, 100.0 * done / total);
-  if (done == total) std::fprintf(stderr, "\n");
-}
-
 EvalResult RunOnce(const datri::world::EnvConfig& cfg, const Args& a, bool tty, const EvalOptions* extra) {
   VectorEnv env(cfg, std::min(a.envs, a.episodes), a.threads);
   auto policy = MakeEvalPolicy(a.policy, env);
   EvalOptions opt = extra ? *extra : EvalOptions{};
   opt.episodes = a.episodes;
   opt.seed = a.seed;
-  if (!a.quiet) opt.progress = [tty](int d, int t) { Progress(d, t, tty); };
-  return Evaluate(env, *policy, opt);
+  std::optional<datri::ProgressLine> progress;
+  if (!a.quiet) {
+    progress.emplace("episodes", a.episodes, datri::ProgressLine::Options{.tty = tty});
+    opt.progress = [&progress](double done, int) { progress->Update(done); };
+  }
+  EvalResult r = Evaluate(env, *policy, opt);
+  if (progress) progress->Finish();
+  return r;
 }
 
 void WriteSweep(const datri::world::EnvConfig& base, const Args& a, bool tty) {

@@ -70,12 +70,14 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
   env.SetTraceWorlds(options.trace ? options.trace_worlds : 0);
   env.Reset(options.seed, obs.data(), state.data());
   int finished = 0;
+  const double episode_steps = std::max(env.config().EpisodeSteps(), 1);
   const StepOutput out{obs.data(), state.data(), reward.data(), terminated.data(),
                        truncated.data(), final_state.data(), info.data()};
   while (finished < options.episodes) {
     policy.Act(env, obs.data(), start.data(), actions.data());
     env.Step(actions.data(), out);
     result.steps += n;
+    double under_way = 0.0;
     for (int e = 0; e < n; ++e) {
       start[e] = 0;
       const world::StepMetrics& m = env.LastStep(e);
@@ -91,7 +93,10 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
           options.trace(e, env.LastTrace(e));
         }
       }
-      if (!info[e].ended) continue;
+      if (!info[e].ended) {
+        if (counting) under_way += static_cast<double>(m.step) / episode_steps;
+        continue;
+      }
       start[e] = 1;
       ++episode_index[e];
       if (!counting) continue;
@@ -106,7 +111,7 @@ EvalResult Evaluate(VectorEnv& env, EvalPolicy& policy, const EvalOptions& optio
       ++done[e];
       ++finished;
     }
-    if (options.progress) options.progress(finished, options.episodes);
+    if (options.progress) options.progress(finished + under_way, options.episodes);
   }
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -58,8 +58,9 @@ std::unique_ptr<EvalPolicy> MakeEvalPolicy(const std::string& spec, const Vector
 struct EvalOptions {
   int episodes = 200;
   std::uint64_t seed = 1;
-  // Called every step with the number of finished episodes (progress display).
-  std::function<void(int done, int total)> progress;
+  // Called every step with the finished episodes plus the elapsed fraction of each counted
+  // episode under way (progress display: a rate before the first episodes end).
+  std::function<void(double done, int total)> progress;
   // Called for every step of the first `trace_episodes` episodes of world 0..trace_worlds-1
   // (world index, row).
   std::function<void(int, const world::TraceRow&)> trace;
