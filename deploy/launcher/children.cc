@@ -1,11 +1,13 @@
 #include "deploy/launcher/children.h"
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,15 +35,22 @@ void StartChild(Child& c, std::uint32_t domain_id) {
   std::vector<char*> argv;
   for (auto& a : c.argv) argv.push_back(a.data());
   argv.push_back(nullptr);
+  int pipe_fd[2];
+  if (pipe2(pipe_fd, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed for " + c.name);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    dup2(pipe_fd[1], STDOUT_FILENO);
+    dup2(pipe_fd[1], STDERR_FILENO);
     setenv("DATRI_DDS", c.dds.c_str(), 1);
     setenv("DATRI_DDS_DOMAIN", std::to_string(domain_id).c_str(), 1);
     execv(argv[0], argv.data());
     std::perror("execv");
     _exit(127);
   }
+  close(pipe_fd[1]);
+  fcntl(pipe_fd[0], F_SETFL, fcntl(pipe_fd[0], F_GETFL) | O_NONBLOCK);
+  c.output_fd = pipe_fd[0];
   c.pid = pid;
   spdlog::info("started {} (pid {}, {})", c.name, pid, c.dds);
 }
@@ -76,6 +85,28 @@ void KillChild(Child& c) {
   }
   spdlog::error("{} did not stop within 5 s; exiting", c.name);
   std::_Exit(1);
+}
+
+void ReadChildOutput(Child& c, const std::function<void(std::string_view)>& line) {
+  if (c.output_fd < 0) return;
+  char buf[4096];
+  while (true) {
+    const ssize_t n = read(c.output_fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;  // EAGAIN: nothing more for now
+    if (n == 0) {      // the process and its copies of the pipe are gone
+      close(c.output_fd);
+      c.output_fd = -1;
+      if (!c.output_tail.empty()) line(c.output_tail);
+      c.output_tail.clear();
+      break;
+    }
+    c.output_tail.append(buf, static_cast<std::size_t>(n));
+    std::size_t start = 0;
+    for (std::size_t nl; (nl = c.output_tail.find('\n', start)) != std::string::npos; start = nl + 1)
+      line(std::string_view(c.output_tail).substr(start, nl - start));
+    c.output_tail.erase(0, start);
+  }
 }
 
 std::string DescribeStatus(int status) {

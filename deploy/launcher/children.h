@@ -1,6 +1,7 @@
 // The nodes datri-launch runs: each a process (fork + exec of its binary) or, with --dds inproc,
 // a thread of datri-launch running the same node class. One interface for both: start, poll,
-// ask to stop, end.
+// ask to stop, end. A process's stdout and stderr come back through a pipe, line by line, so
+// that the launcher prints whole lines under the node's name and keeps its progress line intact.
 #pragma once
 
 #include <sys/types.h>
@@ -10,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -25,6 +27,8 @@ struct Child {
   std::shared_ptr<std::atomic<int>> code;  // the thread's exit code, -1 while it runs
   bool exited = false;
   int status = 0;  // waitpid status (a thread's exit code encoded the same way)
+  int output_fd = -1;       // a process: the read end of its stdout + stderr pipe
+  std::string output_tail;  // what came after its last newline
 };
 
 // Starts `c`; a process gets DATRI_DDS (its vendor) and DATRI_DDS_DOMAIN in its environment.
@@ -36,6 +40,9 @@ void StopChild(Child& c);
 // Ends `c` that did not stop when asked: SIGKILL to a process. A thread cannot be killed and
 // uses the launcher's objects, so for a thread this ends the whole process with exit code 1.
 void KillChild(Child& c);
+// Calls `line` with every whole line `c` has written since the last call (never blocks); once its
+// pipe is closed, the unterminated rest too.
+void ReadChildOutput(Child& c, const std::function<void(std::string_view)>& line);
 // "exit code N" or "signal NAME" of a waitpid status.
 std::string DescribeStatus(int status);
 

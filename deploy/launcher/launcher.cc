@@ -19,6 +19,7 @@
 #include "agents/node/agent_node.h"
 #include "channel/node/channel_node.h"
 #include "deploy/launcher/children.h"
+#include "deploy/launcher/run_progress.h"
 #include "deploy/launcher/trace_collector.h"
 #include "estimator/node/estimator_node.h"
 #include "target/node/target_node.h"
@@ -155,18 +156,25 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
     ready_pub.emplace(bus->Publisher<bus::ObserverReady>(bus::kTopicObserverReady));
   std::optional<Clock::time_point> last_ready;
 
+  RunProgress progress(sc, isatty(STDERR_FILENO));
+  const auto started = Clock::now();
   for (Child& c : children) StartChild(c, static_cast<std::uint32_t>(sc.system.domain_id));
 
-  const bool tty = isatty(STDERR_FILENO);
   std::map<std::uint32_t, std::array<double, 3>> truth;  // step -> p_WT (current episode)
   std::uint32_t episode = 0;
-  bool seen_episode = false;
+  bool seen_episode = false, episode_ended = false;
   double sq = 0.0;
   long valid = 0, total = 0;
   double aoi_sum = 0.0;
   long aoi_n = 0;
   std::map<std::string, bus::ChannelStats> stats;
-  auto last_print = Clock::now();
+  auto metrics_text = [&] {
+    char line[160];
+    std::snprintf(line, sizeof line, "rmse %.3f m | valid %.1f%% | mean AoI %.0f ms",
+                  valid ? std::sqrt(sq / valid) : 0.0, total ? 100.0 * valid / total : 0.0,
+                  aoi_n ? 1e3 * aoi_sum / aoi_n : 0.0);
+    return std::string(line);
+  };
   bool stopping = false;
   auto stop_deadline = Clock::time_point::max();
   std::vector<std::string> failures;
@@ -182,11 +190,14 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   while (true) {
     bool all_done = true;
     for (Child& c : children) {
+      ReadChildOutput(c, [&](std::string_view line) { progress.NodeLine(c.name, line); });
       if (c.exited) continue;
       if (!PollChild(c)) {
         all_done = false;
         continue;
       }
+      // Exited: what it wrote last is all in the pipe now.
+      ReadChildOutput(c, [&](std::string_view line) { progress.NodeLine(c.name, line); });
       const int status = c.status;
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
       // 130: stopped, by us or by the same Ctrl-C (a thread sees the flag before this loop).
@@ -208,8 +219,12 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
       if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart) && (!seen_episode || e.episode_id != episode)) {
         episode = e.episode_id;
         seen_episode = true;
+        episode_ended = false;
         truth.clear();
       }
+      if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kEnd) && seen_episode &&
+          e.episode_id == episode)
+        episode_ended = true;
     }
     if (ready_pub && !seen_episode) AnnounceReady(*ready_pub, *trace, truth_sub, est_sub, last_ready);
     const std::vector<bus::TargetState> truths = truth_sub.Take();
@@ -236,18 +251,16 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
     }
     while (truth.size() > 4096) truth.erase(truth.begin());
     for (const auto& s : stats_sub.Take()) stats[s.link] = s;
-    if (Clock::now() - last_print > std::chrono::milliseconds(tty ? 250 : 5000)) {
-      last_print = Clock::now();
-      char line[256];
-      std::snprintf(line, sizeof line, "episode %u/%d  rmse %.3f m  valid %.1f%%  mean AoI %.0f ms",
-                    seen_episode ? episode + 1 : 0, sc.system.episodes, valid ? std::sqrt(sq / valid) : 0.0,
-                    total ? 100.0 * valid / total : 0.0, aoi_n ? 1e3 * aoi_sum / aoi_n : 0.0);
-      if (tty) std::fprintf(stderr, "\r\033[K%s", line);
-      else spdlog::info("{}", line);
+    if (!seen_episode) {
+      progress.Settling(std::chrono::duration<double>(Clock::now() - started).count());
+    } else {
+      const auto step = episode_ended ? static_cast<std::uint32_t>(sc.env.EpisodeSteps())
+                        : truth.empty() ? 0u : truth.rbegin()->first;
+      progress.Episode(episode, step, metrics_text());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (tty) std::fprintf(stderr, "\n");
+  progress.Finish(metrics_text());
   if (trace) {
     // What is still in flight when the last process exits.
     for (int i = 0; i < 50; ++i) {
