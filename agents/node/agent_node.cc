@@ -431,7 +431,7 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
     action_ = ScriptedAction(v, c.agent, c.reward, ScriptedConfig{}, &scripted_memory_);
     // Actions are single precision on every interface (Transition, the simulator's buffers).
     for (double& x : action_) x = static_cast<float>(x);
-    log_prob_ = 0.0f;
+    log_prob_ = kNoLogProb;
   } else {
     std::array<float, kActionDim> a{};
     if (sample_) {
@@ -440,7 +440,7 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
       log_prob_ = policy_->Sample(obs_.data(), hidden_.data(), rng_, a.data(), hidden_.data());
     } else {
       policy_->Act(obs_.data(), hidden_.data(), a.data(), hidden_.data());
-      log_prob_ = 0.0f;
+      log_prob_ = kNoLogProb;
     }
     for (std::size_t i = 0; i < kActionDim; ++i) action_[i] = a[i];
   }

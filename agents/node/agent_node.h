@@ -41,6 +41,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -143,7 +144,10 @@ class AgentNode {
   world::LostTimers lost_s_{};
   std::int32_t last_step_ = -1;
   Action action_{}, prev_action_{};
-  float log_prob_ = 0.0f;
+  // A mean action or the scripted baseline's has no log-probability to train on: the wire says
+  // so with NaN, which datri-trainer rejects (idl/datri.idl, Transition.log_prob).
+  static constexpr float kNoLogProb = std::numeric_limits<float>::quiet_NaN();
+  float log_prob_ = kNoLogProb;
   std::unique_ptr<FrameStack> stack_;
   std::vector<float> frame_, obs_, prev_obs_;
   std::vector<float> gstate_, prev_gstate_;  // critic input s_k, s_{k-1} (online training)

@@ -51,6 +51,16 @@ void CheckDdsOverrides(std::string_view field, const std::map<std::string, std::
   }
 }
 
+void CheckOnlineTraining(std::string_view field, bool on, const std::string& policy) {
+  if (!on || policy != "scripted") return;
+  const std::size_t dot = field.rfind('.');
+  const std::string section(dot == std::string_view::npos ? "" : field.substr(0, dot));
+  throw ConfigError(JoinPath(section, "policy"),
+                    "scripted cannot be trained online (" + std::string(field) +
+                        " is true): give a policy file, e.g. trainer/policies/paper_noisy.policy, "
+                        "or a fresh one from datri-trainer --export-init");
+}
+
 void Validate(const SystemConfig& s, std::string_view path) { ValidateFields(s, path); }
 
 Scenario ScenarioFromYaml(YAML::Node root, const std::string& file) {

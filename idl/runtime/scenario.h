@@ -11,7 +11,8 @@
 //     episodes: 3              # number of episodes, [1, 100000]
 //     episode_s: 20            # optional override of env.episode_s [s], (0, 3600]
 //     time_scale: 4            # simulated seconds per wall second, [0.05, 100]
-//     online_training: false   # agents sample actions (and apply PolicyWeights) when true
+//     online_training: false   # agents sample actions (and apply PolicyWeights) when true;
+//                              # needs a policy file (the scripted baseline cannot be trained)
 //     output: out/default      # folder for metrics and reports (relative: to the working dir)
 //     estimator_id: 100        # node id of the estimator as a link receiver, [64, 2^31)
 //     deterministic: true      # deterministic (mean) actions; false samples even offline
@@ -78,6 +79,9 @@ struct SystemConfig {
 void CheckVendor(std::string_view field, const std::string& vendor);
 // Keys name processes (target, channel, estimator, launcher, trainer, agent_<i>), values vendors.
 void CheckDdsOverrides(std::string_view field, const std::map<std::string, std::string>& o);
+// Online training needs the acting policy's log-probabilities, which the scripted baseline has
+// not: refused under the policy's field (a sibling of `field`).
+void CheckOnlineTraining(std::string_view field, bool on, const std::string& policy);
 
 // Field visitor (agents/core/base/config_fields.h).
 template <ConfigOf<SystemConfig> C, class V>
@@ -90,7 +94,8 @@ void VisitFields(C& s, V& v) {
   v("episodes", s.episodes, Range(1, 100000));
   v("episode_s", s.episode_s, UnlessNegative(Range(1e-3, 3600.0)));
   v("time_scale", s.time_scale, Range(0.05, 100.0));
-  v("online_training", s.online_training);
+  v("online_training", s.online_training,
+    [&s](std::string_view field, bool on) { CheckOnlineTraining(field, on, s.policy); });
   v("trainer_config", s.trainer_config);
   v("output", s.output, NotEmpty{"must not be empty"});
   v("estimator_id", s.estimator_id, Range(64, 2147483647));

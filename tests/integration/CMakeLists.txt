@@ -18,6 +18,16 @@ add_test(NAME launch_print_config_reads_back
          COMMAND sh -c "d=$(mktemp -d) && $0 $1 --print-config --set system.episodes=3 > $d/a.yaml && grep -q 'episodes: 3' $d/a.yaml && $0 $d/a.yaml --print-config > $d/b.yaml && cmp $d/a.yaml $d/b.yaml"
                  ${_launch} ${_sc}/default.yaml)
 set_tests_properties(launch_print_config_reads_back PROPERTIES LABELS unit TIMEOUT 60)
+# Online training of the scripted baseline (no log-probabilities) is refused at scenario load,
+# naming the field, before any process starts.
+set(_trainer_bin)
+if(TARGET datri-trainer)
+  set(_trainer_bin $<TARGET_FILE:datri-trainer>)
+endif()
+add_test(NAME launch_refuses_scripted_online_training
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/refuse_scripted_training_test.sh ${_launch}
+                 ${_sc}/default.yaml ${_trainer_bin})
+set_tests_properties(launch_refuses_scripted_online_training PROPERTIES LABELS unit TIMEOUT 60)
 if(DATRI_WITH_FASTDDS)
   add_test(NAME integration_smoke_fastdds COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml channel 141)
   add_test(NAME integration_kill_agent COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml kill 144)

@@ -65,6 +65,7 @@ TEST(IntegrationConsistency, DistributedMatchesVectorizedEnvironment) {
       "system.episode_s=" + std::to_string(kEpisodeS),
       "system.time_scale=" + std::to_string(kTimeScale),
       "system.policy=scripted",
+      "system.online_training=false",  // the scripted baseline cannot be trained online
       "system.network=emulated",
       "system.seed=5",
   };

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
       spdlog::info("wrote {}", export_init);
       return 0;
     }
+    datri::trainer::RequireTrainableAgents(scenario);  // before DDS discovery starts
     auto bus = datri::runtime::MakeNodeBus(scenario, "trainer");
     return node.Run(*bus);
   });

@@ -66,9 +66,6 @@ TrainerNode::TrainerNode(const runtime::Scenario& scenario, const TrainerNodeOpt
     cfg = ConfigForPolicy(cfg, file);
     if (opt_.critic_warmup < 0 && file.policy_version > 0 && !opt_.from_scratch)
       cfg.critic_warmup_updates = kWarmupFromTrainedPolicy;
-  } else if (sc_.Scripted()) {
-    spdlog::warn("the scenario's agents are scripted: they ignore PolicyWeights and their "
-                 "transitions are off-policy (use --export-init and system.policy)");
   }
   if (opt_.critic_warmup >= 0) cfg.critic_warmup_updates = opt_.critic_warmup;
   if (cfg.critic_warmup_updates > 0)
@@ -104,7 +101,13 @@ void TrainerNode::ExportInitial(const std::string& path) const { trainer_->Expor
 bool TrainerNode::Check(const bus::Transition& t) {
   const std::size_t S = static_cast<std::size_t>(state_dim_);
   const char* why = nullptr;
-  if (t.agent_id >= static_cast<std::uint32_t>(n_)) why = "unknown agent";
+  // PPO's ratio needs the behaviour policy's log-probability of the action, and the version that
+  // produced it must be one this trainer published: anything else cannot be trained on.
+  const bool no_log_prob = std::isnan(t.log_prob);
+  if (no_log_prob) why = "no log-probability (the action was not sampled from a policy)";
+  else if (t.policy_version > static_cast<std::uint64_t>(trainer_->num_updates()))
+    why = "policy version newer than any this trainer published";
+  else if (t.agent_id >= static_cast<std::uint32_t>(n_)) why = "unknown agent";
   else if (t.obs.size() != static_cast<std::size_t>(obs_dim_)) why = "observation size";
   else if (t.global_state.size() != S && !(t.truncated && t.global_state.size() == 2 * S))
     why = "global_state size";
@@ -115,6 +118,7 @@ bool TrainerNode::Check(const bus::Transition& t) {
                        [](float a) { return !(std::abs(a) <= 1.0f + 1e-6f); }))
     why = "action outside [-1, 1]";
   if (!why) return true;
+  if (no_log_prob) ++rejected_no_log_prob_;
   if (rejected_++ < 5)
     spdlog::warn("transition of agent {} episode {} step {} rejected: {} (obs {}, global_state {})",
                  t.agent_id, t.episode_id, t.step, why, t.obs.size(), t.global_state.size());
@@ -203,6 +207,7 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
                       {"sequence_max_abs_log_ratio", st.sequence_max_abs_log_ratio},
                       {"initial_max_abs_log_ratio", st.initial_max_abs_log_ratio},
                       {"rejected", rejected_},
+                      {"rejected_no_log_prob", rejected_no_log_prob_},
                       {"dropped_stale", dropped_stale_},
                       {"dropped_gap", dropped_gap_},
                       {"seconds", st.seconds}};
@@ -214,6 +219,16 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
                st.sequence_max_abs_log_ratio, st.seconds, rejected_);
   ready_.clear();
   ready_versions_.clear();
+}
+
+void RequireTrainableAgents(const runtime::Scenario& sc) {
+  if (sc.Scripted())
+    throw ConfigError("system.policy", "scripted agents publish no log-probabilities, so their "
+                                       "transitions cannot be trained on; give a policy file "
+                                       "(--export-init writes a fresh one)");
+  if (!sc.system.online_training)
+    spdlog::warn("system.online_training is false: the agents act with their mean action and "
+                 "publish no log-probabilities; every transition will be rejected");
 }
 
 int TrainerNode::Run(bus::Bus& bus) {
@@ -283,10 +298,13 @@ int TrainerNode::Run(bus::Bus& bus) {
     if (ready_.size() >= static_cast<std::size_t>(opt_.batch_episodes * n_)) Update(weights_pub);
     if (flushed.count(last_id)) {
       Update(weights_pub);
-      spdlog::info("trainer: done after {} episodes: {} transitions, {} rejected, {} after the "
-                   "end, {} stale sequences, {} with gaps; version {}",
-                   sc_.system.episodes, received, rejected_, after_end_, dropped_stale_,
-                   dropped_gap_, trainer_->num_updates());
+      spdlog::info("trainer: done after {} episodes: {} transitions, {} rejected ({} without a "
+                   "log-probability), {} after the end, {} stale sequences, {} with gaps; "
+                   "version {}",
+                   sc_.system.episodes, received, rejected_, rejected_no_log_prob_, after_end_,
+                   dropped_stale_, dropped_gap_, trainer_->num_updates());
+      if (received > 0 && rejected_ == received)
+        spdlog::error("trainer: every transition was rejected; nothing was trained");
       return 0;
     }
     transition_sub.WaitFor(std::chrono::milliseconds(2));

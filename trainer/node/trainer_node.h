@@ -8,10 +8,13 @@
 //   writes  datri/policy_weights   the actor's tensors by name (reliable, transient-local:
 //                                  late joiners get the latest), version = update count
 //
-// Transitions are grouped by (agent, episode) into sequences. A sequence is complete at its
-// terminated / truncated transition, or (open end) when the episode's end was announced and a
-// grace period passed. Malformed transitions (unknown agent, wrong obs / global_state size,
-// non-finite values, action outside [-1, 1]) are rejected and counted; sequences with a step gap
+// The agents must act with a policy file (system.policy): a scenario with scripted agents is
+// refused. Transitions are grouped by (agent, episode) into sequences. A sequence is complete at
+// its terminated / truncated transition, or (open end) when the episode's end was announced and a
+// grace period passed. Transitions that cannot be trained on (no log-probability: the action was
+// not sampled; a policy version this trainer never published) and malformed ones (unknown agent,
+// wrong obs / global_state size, non-finite values, action outside [-1, 1]) are rejected and
+// counted (progress.jsonl: rejected, rejected_no_log_prob); sequences with a step gap
 // keep their gap-free prefix; sequences whose behaviour policy is more than max_lag versions
 // behind are dropped and counted. Every `batch_episodes` episodes' worth of complete sequences
 // (batch_episodes x num_agents) runs Trainer::UpdateFromSequences, then publishes the weights,
@@ -46,6 +49,11 @@ struct TrainerNodeOptions {
   int critic_warmup = -1;
 };
 
+// Throws (ConfigError naming system.policy) unless the scenario's agents act with a policy file;
+// warns when they will not sample (system.online_training false). datri-trainer calls it before
+// Run, --export-init does not (a fresh policy file is what a scripted scenario needs).
+void RequireTrainableAgents(const runtime::Scenario& scenario);
+
 class TrainerNode {
  public:
   TrainerNode(const runtime::Scenario& scenario, const TrainerNodeOptions& options);
@@ -70,7 +78,8 @@ class TrainerNode {
   std::map<std::pair<std::uint32_t, std::uint32_t>, Open> open_;  // (episode, agent)
   std::vector<AgentSequence> ready_;
   std::vector<std::uint64_t> ready_versions_;
-  std::uint64_t rejected_ = 0, dropped_stale_ = 0, dropped_gap_ = 0, after_end_ = 0;
+  std::uint64_t rejected_ = 0, rejected_no_log_prob_ = 0, dropped_stale_ = 0, dropped_gap_ = 0,
+                after_end_ = 0;
   std::uint64_t weights_seq_ = 0;
 };
 

@@ -162,5 +162,19 @@ TEST(ScenarioConfig, ErrorsNameTheFullPath) {
             "<no error>");
 }
 
+// The scripted baseline has no log-probabilities, so online training of it is refused under the
+// policy's field, in either order of the keys; a policy file, or no training, is fine.
+TEST(ScenarioConfig, OnlineTrainingNeedsAPolicyFile) {
+  const std::string refused =
+      "system.policy: scripted cannot be trained online (system.online_training is true): give a "
+      "policy file, e.g. trainer/policies/paper_noisy.policy, or a fresh one from datri-trainer "
+      "--export-init";
+  EXPECT_EQ(ScenarioError("system: {online_training: true, policy: scripted}"), refused);
+  EXPECT_EQ(ScenarioError("system: {policy: scripted, online_training: true}"), refused);
+  EXPECT_EQ(ScenarioError("system: {online_training: true}"), refused);  // the default policy
+  EXPECT_EQ(ScenarioError("system: {online_training: true, policy: a.policy}"), "<no error>");
+  EXPECT_EQ(ScenarioError("system: {online_training: false, policy: scripted}"), "<no error>");
+}
+
 }  // namespace
 }  // namespace datri::world
