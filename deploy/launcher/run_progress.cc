@@ -1,7 +1,6 @@
 #include "deploy/launcher/run_progress.h"
 
 #include <algorithm>
-#include <cmath>
 #include <mutex>
 
 #include <spdlog/sinks/base_sink.h>
