@@ -39,8 +39,12 @@ void WriteCurveHeader(std::ostream& os) {
 
 void WriteCurveRow(std::ostream& os, const CurveRow& r) {
   os << r.update << "," << r.global_step << "," << r.env_steps << "," << r.wall_s << ","
-     << r.mean_reward << "," << r.episodes << "," << r.episode_return << "," << r.valid_rate
-     << "," << r.episode_length << "," << r.policy_loss << "," << r.value_loss << ","
+     << r.mean_reward << "," << r.episodes << ",";
+  // An update in which no episode ended has no episode statistics: empty fields, so that a
+  // reader cannot take them for a return, a validity and a length of 0.
+  if (r.episodes > 0) os << r.episode_return << "," << r.valid_rate << "," << r.episode_length;
+  else os << ",,";
+  os << "," << r.policy_loss << "," << r.value_loss << ","
      << r.entropy << "," << r.approx_kl << "," << r.clip_fraction << "," << r.expert_loss << "," << r.actor_lr << ","
      << r.fps << "," << r.env_step_s << "," << r.rollout_s << "," << r.update_s;
   for (int d = 0; d < world::kNumCurriculumDims; ++d) os << "," << r.levels[d];

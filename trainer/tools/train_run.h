@@ -110,7 +110,8 @@ struct CurveRow {
   std::int64_t env_steps = 0;    // global_step x N (transitions per agent)
   double wall_s = 0.0;           // since the start of this process
   double mean_reward = 0.0;
-  int episodes = 0;
+  int episodes = 0;               // episodes that ended in this update's rollout
+  // The next three are written as empty fields when episodes == 0.
   double episode_return = 0.0;
   double valid_rate = 0.0;  // valid-triangulation rate of the episodes that ended [0, 1]
   double episode_length = 0.0;

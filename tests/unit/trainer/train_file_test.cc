@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_config.h"
@@ -179,6 +181,54 @@ TEST(TrainFile, CurveCsvHasOneColumnPerValue) {
   EXPECT_EQ(count(header), count(row));
   EXPECT_EQ(row.substr(0, 12), "2,128,8192,0");
   EXPECT_NE(header.find("level_observation_noise"), std::string::npos);
+}
+
+// The fields of one CSV line, empty ones kept.
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// An update in which no episode ended must not log a return, a validity and a length of 0 (it
+// plots as a drop to zero): those fields are empty, the others are written; with an episode they
+// hold the values. Columns found by name in the header.
+TEST(TrainFile, CurveRowWithoutEpisodesLeavesEpisodeFieldsEmpty) {
+  std::ostringstream os;
+  WriteCurveHeader(os);
+  CurveRow none;
+  none.mean_reward = 0.5;
+  none.episode_return = 3.0;  // stale values that must not be written
+  none.valid_rate = 0.7;
+  none.episode_length = 9.0;
+  WriteCurveRow(os, none);
+  CurveRow some = none;
+  some.episodes = 2;
+  WriteCurveRow(os, some);
+  std::istringstream is(os.str());
+  std::string h, a, b;
+  std::getline(is, h);
+  std::getline(is, a);
+  std::getline(is, b);
+  const auto header = Fields(h), row_none = Fields(a), row_some = Fields(b);
+  ASSERT_EQ(row_none.size(), header.size());
+  ASSERT_EQ(row_some.size(), header.size());
+  auto at = [&](const std::vector<std::string>& row, const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return it == header.end() ? std::string("?") : row[it - header.begin()];
+  };
+  for (const char* name : {"episode_return", "valid_tri_rate", "episode_length"}) {
+    EXPECT_EQ(at(row_none, name), "") << name;
+    EXPECT_NE(at(row_some, name), "") << name;
+  }
+  EXPECT_EQ(at(row_none, "mean_reward"), "0.5");
+  EXPECT_EQ(at(row_none, "episodes"), "0");
+  EXPECT_EQ(at(row_some, "episode_return"), "3");
+  EXPECT_EQ(at(row_some, "valid_tri_rate"), "0.7");
 }
 
 }  // namespace
