@@ -99,31 +99,37 @@ void AddOnlineRun(const CurveInput& in, std::vector<Panel>& panels) {
 
 }  // namespace
 
-void PlotCurves(const std::vector<std::string>& inputs, const FigureOptions& o) {
-  ValidateFigureOptions(o);
+PanelFigure CurvesPanels(const std::vector<std::string>& inputs) {
   if (inputs.empty()) throw PlotError("curves: no run given");
   std::vector<CurveInput> runs;
   for (const auto& i : inputs) runs.push_back(Resolve(i));
+  auto kind = [](CurveKind k) { return k == CurveKind::kTrain ? "curves.csv" : "progress.jsonl"; };
   for (const auto& r : runs)
     if (r.kind != runs.front().kind)
-      throw PlotError(r.path + ": " + (r.kind == CurveKind::kTrain ? "a curves.csv" : "a progress.jsonl") +
-                      " among " + (runs.front().kind == CurveKind::kTrain ? "curves.csv" : "progress.jsonl") +
+      throw PlotError(r.path + ": a " + kind(r.kind) + " among " + kind(runs.front().kind) +
                       " inputs (their x axes differ: plot them apart)");
   if (runs.front().kind == CurveKind::kTrain) {
     const std::string x = "global step";
-    std::vector<Panel> panels = {{"(a) total reward", x, "episode return", {}, {}, ""},
-                                 {"(b) valid triangulation rate", x, "valid (%)", {}, {}, ""},
-                                 {"(c) episode length", x, "steps", {}, {}, ""}};
-    for (const auto& r : runs) AddTrainRun(r, panels);
-    DrawPanels(panels, o, "Training curves");
-    return;
+    PanelFigure f{"Training curves",
+                  {{"(a) total reward", x, "episode return", {}, {}, ""},
+                   {"(b) valid triangulation rate", x, "valid (%)", {}, {}, ""},
+                   {"(c) episode length", x, "steps", {}, {}, ""}}};
+    for (const auto& r : runs) AddTrainRun(r, f.panels);
+    return f;
   }
   const std::string x = "update (online training)";
-  std::vector<Panel> panels = {{"(a) total reward", x, "episode return", {}, {}, ""},
-                               {"(b) mean reward per step", x, "reward", {}, {}, ""},
-                               {"(c) value loss", x, "loss", {}, {}, ""}};
-  for (const auto& r : runs) AddOnlineRun(r, panels);
-  DrawPanels(panels, o, "Online training");
+  PanelFigure f{"Online training",
+                {{"(a) total reward", x, "episode return", {}, {}, ""},
+                 {"(b) mean reward per step", x, "reward", {}, {}, ""},
+                 {"(c) value loss", x, "loss", {}, {}, ""}}};
+  for (const auto& r : runs) AddOnlineRun(r, f.panels);
+  return f;
+}
+
+void PlotCurves(const std::vector<std::string>& inputs, const FigureOptions& o) {
+  ValidateFigureOptions(o);
+  const PanelFigure f = CurvesPanels(inputs);
+  DrawPanels(f.panels, o, f.title);
 }
 
 }  // namespace datri::plot

@@ -24,6 +24,11 @@ struct Panel {
   std::string reference_label;
 };
 
+struct PanelFigure {
+  std::string title;
+  std::vector<Panel> panels;
+};
+
 // The gnuplot script of `panels` laid out on one row (up to three) or a grid, under `title`.
 // Points whose x or y is not finite are gaps, never zeros.
 std::string PanelsScript(const std::vector<Panel>& panels, const FigureOptions& o,

@@ -32,8 +32,7 @@ StepMeans MeansOfTimeseries(const CsvTable& t) {
 
 }  // namespace
 
-void PlotTimeseries(const std::vector<std::string>& inputs, const FigureOptions& o) {
-  ValidateFigureOptions(o);
+PanelFigure TimeseriesPanels(const std::vector<std::string>& inputs) {
   if (inputs.empty()) throw PlotError("timeseries: no file given");
   const std::string x = "time (s)";
   std::vector<Panel> panels = {{"(a) RMSE", x, "RMSE (m)", {}, {}, ""},
@@ -54,12 +53,16 @@ void PlotTimeseries(const std::vector<std::string>& inputs, const FigureOptions&
   }
   // datri-eval --timeseries has no distance: three panels, as the file allows.
   if (!any_distance) panels.pop_back();
-  DrawPanels(panels, o, "Per-timestep metrics (mean over episodes)");
+  return {"Per-timestep metrics (mean over episodes)", panels};
 }
 
-void PlotSweep(const std::vector<std::string>& inputs, std::optional<double> reference,
-               const FigureOptions& o) {
+void PlotTimeseries(const std::vector<std::string>& inputs, const FigureOptions& o) {
   ValidateFigureOptions(o);
+  const PanelFigure f = TimeseriesPanels(inputs);
+  DrawPanels(f.panels, o, f.title);
+}
+
+PanelFigure SweepPanels(const std::vector<std::string>& inputs, std::optional<double> reference) {
   if (inputs.empty()) throw PlotError("sweep: no file given");
   std::string x_column;
   std::vector<Panel> panels(3);
@@ -94,8 +97,16 @@ void PlotSweep(const std::vector<std::string>& inputs, std::optional<double> ref
     panels[i].ylabel = ylabels[i];
     if (std::isfinite(ref)) panels[i].reference_x = ref;
   }
-  DrawPanels(panels, o, delay ? "Performance envelope across communication delay"
-                              : "Performance envelope across target speed");
+  return {delay ? "Performance envelope across communication delay"
+                : "Performance envelope across target speed",
+          panels};
+}
+
+void PlotSweep(const std::vector<std::string>& inputs, std::optional<double> reference,
+               const FigureOptions& o) {
+  ValidateFigureOptions(o);
+  const PanelFigure f = SweepPanels(inputs, reference);
+  DrawPanels(f.panels, o, f.title);
 }
 
 }  // namespace datri::plot
