@@ -30,6 +30,8 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen cyclonedds-dev cyclonedds-tools
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # figures: datri-plot drives gnuplot (optional at run time; the plot tests need it)
+  gnuplot-nox
   # scripts: the LAN and e2e tests use these (namespaces, kernel loss, report formatting)
   iproute2 iptables procps python3
 )
