@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", o.lockstep,
                "step-locked simulated clock: no wall-clock pacing, reproduces datri-eval exactly");
   app.add_option("--trace", o.trace_csv, "write the per-step trace CSV (as datri-eval --trace)");
+  app.add_flag("--no-figures", o.no_figures,
+               "write the report without figures (they need gnuplot; without it the report has "
+               "none either, with a warning)");
   app.add_flag("--print-config", o.print_config,
                "print the whole scenario (defaults, world and --set applied) as YAML that "
                "datri-launch reads back, and exit");

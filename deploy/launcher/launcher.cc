@@ -11,7 +11,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "agents/core/base/config_error.h"
@@ -19,6 +18,7 @@
 #include "agents/node/agent_node.h"
 #include "channel/node/channel_node.h"
 #include "deploy/launcher/children.h"
+#include "deploy/launcher/report_writer.h"
 #include "deploy/launcher/trace_collector.h"
 #include "estimator/node/estimator_node.h"
 #include "target/node/target_node.h"
@@ -42,16 +42,6 @@ std::string FindBinary(const std::string& name, const LaunchOptions& o, const st
   for (const auto& d : dirs)
     if (fs::exists(d / name)) return (d / name).string();
   throw std::runtime_error("cannot find " + name + " (looked next to datri-launch and in the build tree; use --bin-dir)");
-}
-
-nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;
-  }
 }
 
 // What a node's binary does in main, as a thread body: the node on its own in-process bus.
@@ -146,8 +136,11 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   auto est_sub = bus->Subscriber<bus::TargetEstimate>(bus::kTopicTargetEstimate);
   auto truth_sub = bus->Subscriber<bus::TargetState>(bus::kTopicTargetState);
   auto stats_sub = bus->Subscriber<bus::ChannelStats>(bus::kTopicChannelStats);
+  // The trace serves --trace, lockstep's readiness and the report's figures; for the figures
+  // alone it keeps the first episodes only.
   std::optional<TraceCollector> trace;
-  if (sc.system.lockstep || !o.trace_csv.empty()) trace.emplace(sc, *bus);
+  if (sc.system.lockstep || !o.trace_csv.empty() || !o.no_figures)
+    trace.emplace(sc, *bus, o.trace_csv.empty() ? kReportTraceEpisodes : 0);
   // Lockstep: the target starts the first episode only once every writer the trace reads is
   // matched on this side too (idl/datri.idl, ObserverReady).
   std::optional<bus::TopicPublisher<bus::ObserverReady>> ready_pub;
@@ -262,58 +255,14 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
     spdlog::info("trace: {} ({} rows)", o.trace_csv, trace->rows());
   }
 
-  // Report.
-  fs::create_directories(report);
-  nlohmann::json j;
-  j["scenario"] = o.scenario;
-  j["env"] = world::SummarizeEnvConfig(sc.env);
-  j["metrics"] = ReadJson(out / "metrics.json");
-  j["channel"] = ReadJson(out / "channel.json");
-  for (const Child& c : children)
-    j["processes"].push_back({{"name", c.name}, {"dds", c.dds}, {"status", DescribeStatus(c.status)}});
-  j["failures"] = failures;
-  std::ofstream(report / "report.json") << j.dump(2) << "\n";
-  // The scenario as run, every field with the overrides applied: a complete scenario file.
-  std::ofstream(report / "scenario.yaml") << ToYamlText(sc);
-  std::ofstream md(report / "report.md");
-  md << "# datri run: " << o.scenario << "\n\n" << world::SummarizeEnvConfig(sc.env) << "\n\n";
-  if (j["metrics"].is_object()) {
-    const auto& a = j["metrics"]["aggregate"];
-    char row[512];
-    std::snprintf(row, sizeof row, "| %s | %.3f ± %.3f | %.1f | %.1f | %.1f | %.3f | %.1f | %d |\n",
-                  sc.Scripted() ? "scripted" : sc.PolicyPath().c_str(),
-                  a["rmse_m"]["mean"].get<double>(), a["rmse_m"]["std"].get<double>(),
-                  a["tri_valid_pct"]["mean"].get<double>(), a["visibility_pct"]["mean"].get<double>(),
-                  a["convergence_steps"]["mean"].get<double>(), a["collisions_pct"]["mean"].get<double>(),
-                  a["track_loss"]["mean"].get<double>(), a["episodes"].get<int>());
-    md << "| policy | RMSE (m) | Tri valid % | Visibility % | Conv. steps | Coll. % | Track loss | episodes |\n"
-       << "|---|---|---|---|---|---|---|---|\n" << row << "\n";
-  } else {
-    md << "No metrics (the estimator did not finish).\n\n";
-  }
-  if (j["channel"].is_object()) {
-    md << "Channel added latency (wall): p50 " << j["channel"]["added_latency_wall_ms"]["p50"].get<double>()
-       << " ms, p99 " << j["channel"]["added_latency_wall_ms"]["p99"].get<double>() << " ms\n\n"
-       << "| link | sent | dropped | delivered | latency p50 (ms) | p99 (ms) | mean AoI (ms) |\n|---|---|---|---|---|---|---|\n";
-    for (const auto& l : j["channel"]["links"]) {
-      char row[256];
-      std::snprintf(row, sizeof row, "| %d->%d | %lu | %lu | %lu | %.1f | %.1f | %.1f |\n", l["src"].get<int>(),
-                    l["dst"].get<int>(), l["sent"].get<unsigned long>(),
-                    l["dropped_loss"].get<unsigned long>() + l["dropped_overflow"].get<unsigned long>(),
-                    l["delivered"].get<unsigned long>(), l["latency_p50_ms"].get<double>(),
-                    l["latency_p99_ms"].get<double>(), l["mean_aoi_ms"].get<double>());
-      md << row;
-    }
-  }
-  for (const auto& f : failures) md << "\nFAILED: " << f << "\n";
-  md.close();
-  spdlog::info("report: {}", (report / "report.md").string());
+  const bool has_metrics = WriteReport({o, sc, out, report, children, failures,
+                                         trace ? &*trace : nullptr});
   if (!failures.empty()) {
     for (const auto& f : failures) spdlog::error("process failed: {}", f);
     return 1;
   }
   if (runtime::StopRequested()) return 130;
-  if (!j["metrics"].is_object()) {
+  if (!has_metrics) {
     spdlog::error("no metrics were written");
     return 1;
   }

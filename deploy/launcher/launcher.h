@@ -30,6 +30,7 @@ struct LaunchOptions {
   bool lockstep = false;   // --lockstep: step-locked simulated clock (system.lockstep)
   std::string trace_csv;   // --trace FILE: the per-step trace (agents/world/trace.h)
   bool print_config = false;  // --print-config: print the scenario as run, start nothing
+  bool no_figures = false;    // --no-figures: the report without figures (report_writer.h)
 };
 
 // Runs the scenario; returns the exit code (0 when every process exited 0).

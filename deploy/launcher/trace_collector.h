@@ -26,7 +26,8 @@ namespace datri::deploy {
 
 class TraceCollector {
  public:
-  TraceCollector(const runtime::Scenario& scenario, bus::Bus& bus);
+  // max_episodes > 0: only episodes 0 .. max_episodes - 1 are kept (bounded memory).
+  TraceCollector(const runtime::Scenario& scenario, bus::Bus& bus, int max_episodes = 0);
 
   void Take(const std::vector<bus::TargetState>& truth,
             const std::vector<bus::TargetEstimate>& estimates);
@@ -41,14 +42,18 @@ class TraceCollector {
  private:
   struct Row {
     world::TraceRow row;
-    int parts = 0;  // bit per part received (debugging a partial trace)
+    int parts = 0;  // bit per part received: 1 truth, 2 estimate, 4 << i agent i's state
   };
   Row& At(std::uint32_t episode, std::uint32_t step);
+  bool Keeps(std::uint32_t episode) const {
+    return max_episodes_ <= 0 || episode < static_cast<std::uint32_t>(max_episodes_);
+  }
 
   const runtime::Scenario& sc_;
   bus::TopicSubscriber<bus::AgentState> state_sub_;
   bus::TopicSubscriber<bus::Detection> det_sub_;
   bus::TopicSubscriber<bus::Transition> transition_sub_;
+  int max_episodes_;
   std::map<std::pair<std::uint32_t, std::uint32_t>, Row> rows_;
 };
 

@@ -1,0 +1,133 @@
+#include "deploy/launcher/report_writer.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "agents/core/base/yaml_config.h"
+#include "deploy/plot/report_figures.h"
+
+namespace datri::deploy {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+// The figures' inputs, kept in the report folder so that it stands alone (and datri-plot report
+// redraws it). Files of an earlier run in the same folder are removed first.
+void WriteFigureInputs(const RunRecord& run) {
+  const fs::path trace = run.report / plot::kReportTrace;
+  const fs::path training = run.report / plot::kReportTraining;
+  fs::remove(trace);
+  fs::remove(training);
+  fs::remove_all(run.report / "figures");
+  if (run.trace && run.trace->rows() > 0) {
+    std::ofstream f(trace);
+    run.trace->Write(f);
+  }
+  const fs::path progress = run.output / "trainer" / "progress.jsonl";
+  if (run.scenario.system.online_training && fs::exists(progress))
+    fs::copy_file(progress, training, fs::copy_options::overwrite_existing);
+}
+
+std::vector<plot::ReportFigure> MakeFigures(const RunRecord& run) {
+  if (run.options.no_figures) return {};
+  WriteFigureInputs(run);
+  try {
+    return plot::PlotReport(run.report.string(), plot::FigureOptions{});
+  } catch (const plot::GnuplotMissing& e) {
+    spdlog::warn("report without figures: {}", e.what());
+  } catch (const std::exception& e) {
+    spdlog::warn("report without figures: {}", e.what());
+  }
+  return {};
+}
+
+void WriteMetricsTable(std::ostream& md, const RunRecord& run, const nlohmann::json& metrics) {
+  if (!metrics.is_object()) {
+    md << "No metrics (the estimator did not finish).\n\n";
+    return;
+  }
+  const auto& sc = run.scenario;
+  const auto& a = metrics["aggregate"];
+  char row[512];
+  std::snprintf(row, sizeof row, "| %s | %.3f ± %.3f | %.1f | %.1f | %.1f | %.3f | %.1f | %d |\n",
+                sc.Scripted() ? "scripted" : sc.PolicyPath().c_str(),
+                a["rmse_m"]["mean"].get<double>(), a["rmse_m"]["std"].get<double>(),
+                a["tri_valid_pct"]["mean"].get<double>(), a["visibility_pct"]["mean"].get<double>(),
+                a["convergence_steps"]["mean"].get<double>(), a["collisions_pct"]["mean"].get<double>(),
+                a["track_loss"]["mean"].get<double>(), a["episodes"].get<int>());
+  md << "| policy | RMSE (m) | Tri valid % | Visibility % | Conv. steps | Coll. % | Track loss | episodes |\n"
+     << "|---|---|---|---|---|---|---|---|\n" << row << "\n";
+}
+
+void WriteChannelTable(std::ostream& md, const nlohmann::json& channel) {
+  if (!channel.is_object()) return;
+  md << "Channel added latency (wall): p50 " << channel["added_latency_wall_ms"]["p50"].get<double>()
+     << " ms, p99 " << channel["added_latency_wall_ms"]["p99"].get<double>() << " ms\n\n"
+     << "| link | sent | dropped | delivered | latency p50 (ms) | p99 (ms) | mean AoI (ms) |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& l : channel["links"]) {
+    char row[256];
+    std::snprintf(row, sizeof row, "| %d->%d | %lu | %lu | %lu | %.1f | %.1f | %.1f |\n", l["src"].get<int>(),
+                  l["dst"].get<int>(), l["sent"].get<unsigned long>(),
+                  l["dropped_loss"].get<unsigned long>() + l["dropped_overflow"].get<unsigned long>(),
+                  l["delivered"].get<unsigned long>(), l["latency_p50_ms"].get<double>(),
+                  l["latency_p99_ms"].get<double>(), l["mean_aoi_ms"].get<double>());
+    md << row;
+  }
+}
+
+void WriteFigureLinks(std::ostream& md, const std::vector<plot::ReportFigure>& figures,
+                      bool traced_all) {
+  if (figures.empty()) return;
+  md << "\n## Figures\n\n";
+  if (!traced_all)
+    md << "From the trace of the first " << kReportTraceEpisodes
+       << " episodes at most (`trace.csv`; `--trace FILE` keeps every episode).\n\n";
+  for (const auto& f : figures) md << "![" << f.caption << "](" << f.path << ")\n\n";
+}
+
+}  // namespace
+
+bool WriteReport(const RunRecord& run) {
+  fs::create_directories(run.report);
+  const auto& sc = run.scenario;
+  const std::vector<plot::ReportFigure> figures = MakeFigures(run);
+  nlohmann::json j;
+  j["scenario"] = run.options.scenario;
+  j["env"] = world::SummarizeEnvConfig(sc.env);
+  j["metrics"] = ReadJson(run.output / "metrics.json");
+  j["channel"] = ReadJson(run.output / "channel.json");
+  for (const Child& c : run.children)
+    j["processes"].push_back({{"name", c.name}, {"dds", c.dds}, {"status", DescribeStatus(c.status)}});
+  j["failures"] = run.failures;
+  j["figures"] = nlohmann::json::array();
+  for (const auto& f : figures) j["figures"].push_back(f.path);
+  std::ofstream(run.report / "report.json") << j.dump(2) << "\n";
+  // The scenario as run, every field with the overrides applied: a complete scenario file.
+  std::ofstream(run.report / "scenario.yaml") << ToYamlText(sc);
+  std::ofstream md(run.report / "report.md");
+  md << "# datri run: " << run.options.scenario << "\n\n" << world::SummarizeEnvConfig(sc.env) << "\n\n";
+  WriteMetricsTable(md, run, j["metrics"]);
+  WriteChannelTable(md, j["channel"]);
+  WriteFigureLinks(md, figures, !run.options.trace_csv.empty());
+  for (const auto& f : run.failures) md << "\nFAILED: " << f << "\n";
+  md.close();
+  spdlog::info("report: {}", (run.report / "report.md").string());
+  if (!figures.empty()) spdlog::info("figures: {}", (run.report / "figures").string());
+  return j["metrics"].is_object();
+}
+
+}  // namespace datri::deploy
