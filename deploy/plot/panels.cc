@@ -11,6 +11,10 @@ namespace datri::plot {
 
 namespace {
 
+// Lines of this few points show their points: a line between three updates hides that there
+// are three.
+constexpr int kMarkedPoints = 30;
+
 int FinitePoints(const Line& l) {
   int n = 0;
   for (std::size_t k = 0; k < l.x.size() && k < l.y.size(); ++k)
@@ -28,12 +32,24 @@ std::string LineBlock(const std::string& name, const Line& l) {
   return DataBlock(name, rows);
 }
 
-double MaxAbsX(const Panel& p) {
-  double m = 0.0;
+struct XRange {
+  double lo = 0.0, hi = 0.0, max_abs = 0.0;
+  bool integers = true;  // every x a whole number (updates, steps)
+};
+
+XRange RangeOfX(const Panel& p) {
+  XRange r;
+  bool first = true;
   for (const auto& l : p.lines)
-    for (double x : l.x)
-      if (std::isfinite(x)) m = std::max(m, std::abs(x));
-  return m;
+    for (double x : l.x) {
+      if (!std::isfinite(x)) continue;
+      r.lo = first ? x : std::min(r.lo, x);
+      r.hi = first ? x : std::max(r.hi, x);
+      first = false;
+      r.max_abs = std::max(r.max_abs, std::abs(x));
+      r.integers = r.integers && x == std::round(x);
+    }
+  return r;
 }
 
 // 1, 2 or 5 times a power of ten, the first at or above `raw`.
@@ -49,9 +65,11 @@ std::string PanelCommands(const Panel& p, int index) {
   s << "set title " << Quote(p.title) << "\nset xlabel " << Quote(p.xlabel) << "\nset ylabel "
     << Quote(p.ylabel) << "\nunset arrow\n";
   // Step counts in the hundreds of thousands: 200k, not 200000, or the tick labels run together.
-  const double max_x = MaxAbsX(p);
-  if (max_x >= 1e4)
-    s << "set format x '%.0s%c'\nset xtics " << NiceStep(max_x / 3) << "\n";
+  const XRange x = RangeOfX(p);
+  if (x.max_abs >= 1e4)
+    s << "set format x '%.0s%c'\nset xtics " << NiceStep(x.max_abs / 3) << "\n";
+  else if (x.integers && x.hi > x.lo)  // no tick between two updates
+    s << "set format x '%.0f'\nset xtics " << std::max(1.0, NiceStep((x.hi - x.lo) / 4)) << "\n";
   else
     s << "set format x '% h'\nset xtics autofreq\n";
   if (p.reference_x)
@@ -65,7 +83,9 @@ std::string PanelCommands(const Panel& p, int index) {
     block << "p" << index << "_" << i;
     s << LineBlock(block.str(), l);
     item << "$" << block.str()
-         << (l.err.empty() ? " using 1:2 with lines" : " using 1:2:3 with yerrorlines pt 7 ps 0.6")
+         << (!l.err.empty()            ? " using 1:2:3 with yerrorlines pt 7 ps 0.6"
+             : FinitePoints(l) <= kMarkedPoints ? " using 1:2 with linespoints pt 7 ps 0.6"
+                                                : " using 1:2 with lines")
          << " lc " << i + 1 << " title " << Quote(l.label);
     items.push_back(item.str());
   }
