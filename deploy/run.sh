@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main command on a fresh Debian 12 machine: install dependencies, build, then run the default
 # scenario (2 agents, emulated channel at the project defaults) with datri-launch and print the
-# metrics table. Uses trainer/policies/paper_noisy.policy (trained in the default `paper` world)
-# when it exists, else the scripted baseline.
+# metrics table and where the report and its figures are. Uses trainer/policies/paper_noisy.policy
+# (trained in the default `paper` world) when it exists, else the scripted baseline.
 # Extra arguments go to datri-launch (e.g. --dds cyclonedds, --set system.episodes=5).
 set -euo pipefail
 # -h/--help: this header; missing arguments: the header on stderr, exit 2.
@@ -25,3 +25,8 @@ echo
 cat "$out/report/report.md"
 echo
 echo "report: $out/report/report.md (and report.json)"
+if compgen -G "$out/report/figures/*" >/dev/null; then
+  echo "figures: $out/report/figures/ ($(cd "$out/report/figures" && echo *))"
+else
+  echo "figures: none (see the warning above; datri-plot needs gnuplot: apt-get install gnuplot-nox)"
+fi
