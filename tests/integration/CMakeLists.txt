@@ -34,6 +34,11 @@ if(DATRI_WITH_FASTDDS AND DATRI_WITH_CYCLONEDDS)
   add_test(NAME integration_smoke_mixed COMMAND ${_sh} ${_launch} ${_sc}/smoke_mixed.yaml smoke 143)
   set_tests_properties(integration_smoke_mixed PROPERTIES LABELS integration TIMEOUT 90)
 endif()
+# The report's figures (datri-plot; gnuplot from install-deps), and a report without them when
+# gnuplot is missing. In-process nodes: no DDS domain.
+add_test(NAME integration_report_figures
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_figures_test.sh ${_launch} ${_sc}/smoke.yaml)
+set_tests_properties(integration_report_figures PROPERTIES LABELS integration TIMEOUT 90)
 # The smoke runs' metrics against the vectorized simulator on the same scenario and seed.
 if(TARGET datri-eval)
   foreach(_t integration_smoke_fastdds integration_smoke_direct integration_smoke_cyclonedds
