@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "agents/core/base/yaml_config.h"
 #include "deploy/plot/report_figures.h"
@@ -67,24 +67,30 @@ void WriteMetricsTable(std::ostream& md, const RunRecord& run, const nlohmann::j
                 sc.Scripted() ? "scripted" : sc.PolicyPath().c_str(),
                 a["rmse_m"]["mean"].get<double>(), a["rmse_m"]["std"].get<double>(),
                 a["tri_valid_pct"]["mean"].get<double>(), a["visibility_pct"]["mean"].get<double>(),
-                a["convergence_steps"]["mean"].get<double>(), a["collisions_pct"]["mean"].get<double>(),
-                a["track_loss"]["mean"].get<double>(), a["episodes"].get<int>());
-  md << "| policy | RMSE (m) | Tri valid % | Visibility % | Conv. steps | Coll. % | Track loss | episodes |\n"
-     << "|---|---|---|---|---|---|---|---|\n" << row << "\n";
+                a["convergence_steps"]["mean"].get<double>(),
+                a["collisions_pct"]["mean"].get<double>(), a["track_loss"]["mean"].get<double>(),
+                a["episodes"].get<int>());
+  md << "| policy | RMSE (m) | Tri valid % | Visibility % | Conv. steps | Coll. % | Track loss | "
+        "episodes |\n"
+     << "|---|---|---|---|---|---|---|---|\n"
+     << row << "\n";
 }
 
 void WriteChannelTable(std::ostream& md, const nlohmann::json& channel) {
   if (!channel.is_object()) return;
-  md << "Channel added latency (wall): p50 " << channel["added_latency_wall_ms"]["p50"].get<double>()
-     << " ms, p99 " << channel["added_latency_wall_ms"]["p99"].get<double>() << " ms\n\n"
-     << "| link | sent | dropped | delivered | latency p50 (ms) | p99 (ms) | mean AoI (ms) |\n|---|---|---|---|---|---|---|\n";
+  md << "Channel added latency (wall): p50 "
+     << channel["added_latency_wall_ms"]["p50"].get<double>() << " ms, p99 "
+     << channel["added_latency_wall_ms"]["p99"].get<double>() << " ms\n\n"
+     << "| link | sent | dropped | delivered | latency p50 (ms) | p99 (ms) | mean AoI (ms) "
+        "|\n|---|---|---|---|---|---|---|\n";
   for (const auto& l : channel["links"]) {
     char row[256];
-    std::snprintf(row, sizeof row, "| %d->%d | %lu | %lu | %lu | %.1f | %.1f | %.1f |\n", l["src"].get<int>(),
-                  l["dst"].get<int>(), l["sent"].get<unsigned long>(),
-                  l["dropped_loss"].get<unsigned long>() + l["dropped_overflow"].get<unsigned long>(),
-                  l["delivered"].get<unsigned long>(), l["latency_p50_ms"].get<double>(),
-                  l["latency_p99_ms"].get<double>(), l["mean_aoi_ms"].get<double>());
+    std::snprintf(
+        row, sizeof row, "| %d->%d | %lu | %lu | %lu | %.1f | %.1f | %.1f |\n", l["src"].get<int>(),
+        l["dst"].get<int>(), l["sent"].get<unsigned long>(),
+        l["dropped_loss"].get<unsigned long>() + l["dropped_overflow"].get<unsigned long>(),
+        l["delivered"].get<unsigned long>(), l["latency_p50_ms"].get<double>(),
+        l["latency_p99_ms"].get<double>(), l["mean_aoi_ms"].get<double>());
     md << row;
   }
 }
@@ -111,7 +117,8 @@ bool WriteReport(const RunRecord& run) {
   j["metrics"] = ReadJson(run.output / "metrics.json");
   j["channel"] = ReadJson(run.output / "channel.json");
   for (const Child& c : run.children)
-    j["processes"].push_back({{"name", c.name}, {"dds", c.dds}, {"status", DescribeStatus(c.status)}});
+    j["processes"].push_back(
+        {{"name", c.name}, {"dds", c.dds}, {"status", DescribeStatus(c.status)}});
   j["failures"] = run.failures;
   j["figures"] = nlohmann::json::array();
   for (const auto& f : figures) j["figures"].push_back(f.path);
@@ -119,7 +126,8 @@ bool WriteReport(const RunRecord& run) {
   // The scenario as run, every field with the overrides applied: a complete scenario file.
   std::ofstream(run.report / "scenario.yaml") << ToYamlText(sc);
   std::ofstream md(run.report / "report.md");
-  md << "# datri run: " << run.options.scenario << "\n\n" << world::SummarizeEnvConfig(sc.env) << "\n\n";
+  md << "# datri run: " << run.options.scenario << "\n\n"
+     << world::SummarizeEnvConfig(sc.env) << "\n\n";
   WriteMetricsTable(md, run, j["metrics"]);
   WriteChannelTable(md, j["channel"]);
   WriteFigureLinks(md, figures, !run.options.trace_csv.empty());

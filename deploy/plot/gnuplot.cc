@@ -20,9 +20,7 @@ namespace fs = std::filesystem;
 GnuplotMissing::GnuplotMissing()
     : std::runtime_error("datri-plot needs gnuplot (apt-get install gnuplot-nox)") {}
 
-bool IsSvg(const FigureOptions& o) {
-  return o.svg || fs::path(o.output).extension() == ".svg";
-}
+bool IsSvg(const FigureOptions& o) { return o.svg || fs::path(o.output).extension() == ".svg"; }
 
 void ValidateFigureOptions(const FigureOptions& o) {
   if (o.output.empty()) throw PlotError("--output: an output file is required");
@@ -50,9 +48,12 @@ std::string FindGnuplot() {
 std::string Quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";
-    else if (c == '\n' || c == '\r') out += ' ';  // a newline would end the command
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else if (c == '\n' || c == '\r')
+      out += ' ';  // a newline would end the command
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -62,7 +63,8 @@ std::string TerminalCommands(const FigureOptions& o) {
   const std::string size = std::to_string(o.width) + "," + std::to_string(o.height);
   s << "set encoding utf8\n";
   if (IsSvg(o))
-    s << "set terminal svg size " << size << " fixed noenhanced font 'Sans,10' background '#ffffff'\n";
+    s << "set terminal svg size " << size
+      << " fixed noenhanced font 'Sans,10' background '#ffffff'\n";
   else
     s << "set terminal pngcairo size " << size << " noenhanced font 'Sans,10' linewidth 1.5\n";
   s << "set output " << Quote(o.output) << "\n"
@@ -134,7 +136,8 @@ std::string ReadAll(const std::string& path) {
 
 void RunGnuplot(const std::string& script, const std::string& output) {
   const std::string gnuplot = FindGnuplot();
-  if (const fs::path dir = fs::path(output).parent_path(); !dir.empty()) fs::create_directories(dir);
+  if (const fs::path dir = fs::path(output).parent_path(); !dir.empty())
+    fs::create_directories(dir);
   fs::remove(output);
   char err_path[] = "/tmp/datri-plot-XXXXXX";
   const int fd = mkstemp(err_path);

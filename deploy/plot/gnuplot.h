@@ -21,7 +21,7 @@ struct FigureOptions {
   std::string output;  // the image file
   int width = 800;     // pixels (PNG) or SVG user units
   int height = 500;
-  bool svg = false;    // SVG instead of PNG; an output ending in .svg is SVG too
+  bool svg = false;  // SVG instead of PNG; an output ending in .svg is SVG too
 };
 
 bool IsSvg(const FigureOptions& o);

@@ -83,7 +83,7 @@ std::string PanelCommands(const Panel& p, int index) {
     block << "p" << index << "_" << i;
     s << LineBlock(block.str(), l);
     item << "$" << block.str()
-         << (!l.err.empty()            ? " using 1:2:3 with yerrorlines pt 7 ps 0.6"
+         << (!l.err.empty()                     ? " using 1:2:3 with yerrorlines pt 7 ps 0.6"
              : FinitePoints(l) <= kMarkedPoints ? " using 1:2 with linespoints pt 7 ps 0.6"
                                                 : " using 1:2 with lines")
          << " lc " << i + 1 << " title " << Quote(l.label);
@@ -121,7 +121,8 @@ std::string PanelsScript(const std::vector<Panel>& panels, const FigureOptions& 
   return s.str();
 }
 
-void DrawPanels(const std::vector<Panel>& panels, const FigureOptions& o, const std::string& title) {
+void DrawPanels(const std::vector<Panel>& panels, const FigureOptions& o,
+                const std::string& title) {
   int points = 0;
   for (const auto& p : panels)
     for (const auto& l : p.lines) points += FinitePoints(l);
@@ -133,8 +134,7 @@ std::string LabelOf(const std::string& path) {
   const std::filesystem::path p(path);
   std::string stem = p.stem().string();
   // trainer/policies/noisy.curves.csv is the run "noisy".
-  if (const std::string suffix = ".curves";
-      stem.size() > suffix.size() && stem.ends_with(suffix))
+  if (const std::string suffix = ".curves"; stem.size() > suffix.size() && stem.ends_with(suffix))
     stem.resize(stem.size() - suffix.size());
   if (stem == "curves" || stem == "progress" || stem == "training_progress" || stem.empty()) {
     const std::string dir = p.parent_path().filename().string();

@@ -32,7 +32,8 @@ std::vector<ReportFigure> PlotReport(const std::string& dir, const FigureOptions
   }
   if (fs::exists(training)) {
     PlotCurves({training.string()}, figure("training"));
-    out.push_back({"figures/training" + ext, "Online training: return, reward and value loss per update"});
+    out.push_back(
+        {"figures/training" + ext, "Online training: return, reward and value loss per update"});
   }
   return out;
 }

@@ -12,7 +12,7 @@
 namespace datri::plot {
 
 struct ReportFigure {
-  std::string path;     // relative to the report folder, e.g. figures/timeseries.png
+  std::string path;  // relative to the report folder, e.g. figures/timeseries.png
   std::string caption;
 };
 

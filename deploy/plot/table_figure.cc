@@ -38,7 +38,8 @@ void ReadOurs(const nlohmann::json& j, const std::string& where, Bars& b) {
     if (!j.contains(k) || !j[k].is_object() || !j[k].contains("mean") || !j[k]["mean"].is_number())
       throw PlotError(where + ": no field '" + k + ".mean' (is it " + kTableWhat + "?)");
     b.ours[m] = j[k]["mean"].get<double>();
-    b.ours_sd[m] = j[k].contains("std") && j[k]["std"].is_number() ? j[k]["std"].get<double>() : 0.0;
+    b.ours_sd[m] =
+        j[k].contains("std") && j[k]["std"].is_number() ? j[k]["std"].get<double>() : 0.0;
   }
 }
 
@@ -48,7 +49,8 @@ void ReadPaper(const nlohmann::json& j, Bars& b) {
     b.paper[m] = j.contains(k) && j[k].is_number() ? j[k].get<double>() : kNaN;
     b.paper_sd[m] = 0.0;
   }
-  if (j.contains("rmse_std_m") && j["rmse_std_m"].is_number()) b.paper_sd[0] = j["rmse_std_m"].get<double>();
+  if (j.contains("rmse_std_m") && j["rmse_std_m"].is_number())
+    b.paper_sd[0] = j["rmse_std_m"].get<double>();
 }
 
 Bars RowBars(const nlohmann::json& row, const nlohmann::json& ours, const std::string& where) {
@@ -96,8 +98,8 @@ std::string Block(const std::vector<Bars>& rows, int m) {
   s.precision(10);
   s << "$m" << m << " << EOD\n";
   for (const auto& b : rows)
-    s << DataString(b.method) << " " << b.ours[m] << " " << b.ours_sd[m] << " " << b.paper[m]
-      << " " << b.paper_sd[m] << "\n";
+    s << DataString(b.method) << " " << b.ours[m] << " " << b.ours_sd[m] << " " << b.paper[m] << " "
+      << b.paper_sd[m] << "\n";
   s << "EOD\n";
   return s.str();
 }

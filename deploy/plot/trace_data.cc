@@ -21,7 +21,8 @@ bool IsTrace(const CsvTable& t) { return t.Has("est_error_m") && t.Has("target_x
 TraceColumns ReadTrace(const CsvTable& t) {
   TraceColumns c;
   while (t.Has("agent" + std::to_string(c.num_agents) + "_x")) ++c.num_agents;
-  if (c.num_agents == 0) throw PlotError(t.name() + ": no column 'agent0_x' (is it " + kTraceWhat + "?)");
+  if (c.num_agents == 0)
+    throw PlotError(t.name() + ": no column 'agent0_x' (is it " + kTraceWhat + "?)");
   c.episode = t.Column("episode", kTraceWhat);
   c.step = t.Column("step", kTraceWhat);
   c.t_s = t.Column("t_s", kTraceWhat);

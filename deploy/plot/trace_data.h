@@ -14,7 +14,7 @@ struct TraceColumns {
   int num_agents = 0;
   std::vector<double> episode, step, t_s;
   std::vector<double> target[3];
-  std::vector<std::vector<double>> agent[3];  // [axis][agent][row]
+  std::vector<std::vector<double>> agent[3];   // [axis][agent][row]
   std::vector<std::vector<double>> det_valid;  // [agent][row]
   std::vector<double> est_valid, est[3], est_sqrt_trace_m, est_error_m;
 };

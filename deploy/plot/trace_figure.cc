@@ -44,7 +44,8 @@ std::string Items(const Paths& p, const std::string& columns) {
   if (!p.estimate.empty())
     s << ", \\\n  $estimate using " << columns
       << " with points pt 7 ps 0.25 lc rgb '#909090' title 'estimate (valid)'";
-  s << ", \\\n  $starts using " << columns << " with points pt 5 ps 1.2 lc rgb '#000000' title 'start'";
+  s << ", \\\n  $starts using " << columns
+    << " with points pt 5 ps 1.2 lc rgb '#000000' title 'start'";
   return s.str();
 }
 
@@ -64,13 +65,13 @@ void PlotTrace(const std::string& input, int episode, const FigureOptions& o) {
   for (std::size_t a = 0; a < p.agents.size(); ++a)
     s << DataBlock("agent" + std::to_string(a), p.agents[a]);
   s << "set multiplot layout 1,2 title "
-    << Quote("Trajectories, episode " + std::to_string(static_cast<long long>(ep)) + " (world frame, ENU)")
+    << Quote("Trajectories, episode " + std::to_string(static_cast<long long>(ep)) +
+             " (world frame, ENU)")
     << "\nset title '3D'\nset view 60,30\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
        "set zlabel 'z (m)' rotate parallel\nset ticslevel 0\nunset key\n"
     << "splot " << Items(p, "1:2:3") << "\n"
     << "set title 'top view'\nset size ratio -1\nset key below horizontal font ',9' samplen 2\n"
-    << "plot " << Items(p, "1:2")
-    << "\nunset multiplot\n";
+    << "plot " << Items(p, "1:2") << "\nunset multiplot\n";
   RunGnuplot(s.str(), o.output);
 }
 

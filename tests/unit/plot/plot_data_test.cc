@@ -51,8 +51,10 @@ TEST(CsvTable, ErrorsNameTheFileTheLineAndTheColumn) {
   EXPECT_EQ(ErrorOf([&] { t.Column("zz", "a sweep"); }), "f.csv: no column 'zz' (is it a sweep?)");
   EXPECT_EQ(ErrorOf([&] { t.Column("b"); }), "f.csv:2: column 'b': 'x' is not a number");
   std::istringstream ragged("a,b\n1\n");
-  EXPECT_EQ(ErrorOf([&] { CsvTable::Parse(ragged, "g.csv"); }), "g.csv:2: 1 fields, the header has 2");
-  EXPECT_EQ(ErrorOf([] { CsvTable::Read("/nonexistent/h.csv"); }), "/nonexistent/h.csv: cannot read");
+  EXPECT_EQ(ErrorOf([&] { CsvTable::Parse(ragged, "g.csv"); }),
+            "g.csv:2: 1 fields, the header has 2");
+  EXPECT_EQ(ErrorOf([] { CsvTable::Read("/nonexistent/h.csv"); }),
+            "/nonexistent/h.csv: cannot read");
 }
 
 TEST(Gnuplot, QuotingKeepsAnyPathOneString) {
@@ -70,10 +72,10 @@ TEST(Gnuplot, DataBlockLeavesOutRowsWithoutAValue) {
 // An update in which no episode ended is a gap, whether written empty (now) or as zeros with
 // episodes = 0 (files from before); the validity is in percent.
 TEST(Figures, CurvesSkipUpdatesWithoutEpisodes) {
-  const std::string path = Write(
-      "plot_curves.csv",
-      "update,global_step,episodes,episode_return,valid_tri_rate,episode_length,mean_reward\n"
-      "1,10,0,,,,0.1\n2,20,0,0,0,0,0.2\n3,30,4,12.5,0.5,300,0.3\n");
+  const std::string path =
+      Write("plot_curves.csv",
+            "update,global_step,episodes,episode_return,valid_tri_rate,episode_length,mean_reward\n"
+            "1,10,0,,,,0.1\n2,20,0,0,0,0,0.2\n3,30,4,12.5,0.5,300,0.3\n");
   const PanelFigure f = CurvesPanels({path});
   ASSERT_EQ(f.panels.size(), 3u);
   const Line& ret = f.panels[0].lines.at(0);
@@ -101,9 +103,9 @@ TEST(Figures, TimeseriesStepsWithoutValidEpisodesAreGaps) {
 }
 
 TEST(Figures, SweepDrawsErrorBarsAndTheDefaultAsReference) {
-  const std::string path = Write(
-      "plot_speed.csv",
-      "target_speed_mps,N,rmse_m,rmse_std_m,sqrt_trace_m,visibility_pct\n0,4,1,0.1,2,90\n12,4,2,0.3,3,60\n");
+  const std::string path = Write("plot_speed.csv",
+                                 "target_speed_mps,N,rmse_m,rmse_std_m,sqrt_trace_m,visibility_"
+                                 "pct\n0,4,1,0.1,2,90\n12,4,2,0.3,3,60\n");
   const PanelFigure f = SweepPanels({path}, std::nullopt);
   EXPECT_EQ(f.panels[0].lines[0].err, (std::vector<double>{0.1, 0.3}));
   ASSERT_TRUE(f.panels[0].reference_x.has_value());
@@ -142,8 +144,9 @@ TEST(TraceData, AFileOfAnotherKindIsNamed) {
   std::istringstream in("step,t_s,rmse_m\n1,0.1,2\n");
   const CsvTable t = CsvTable::Parse(in, "ts.csv");
   EXPECT_FALSE(IsTrace(t));
-  EXPECT_EQ(ErrorOf([&] { ReadTrace(t); }),
-            "ts.csv: no column 'agent0_x' (is it a datri-eval --trace or datri-launch --trace file?)");
+  EXPECT_EQ(
+      ErrorOf([&] { ReadTrace(t); }),
+      "ts.csv: no column 'agent0_x' (is it a datri-eval --trace or datri-launch --trace file?)");
 }
 
 }  // namespace

@@ -139,7 +139,8 @@ TEST(DatriPlot, EveryFigureKindIsAPngOfTheRequestedSize) {
 TEST(DatriPlot, SvgByFlagOrExtensionHasTheRequestedSize) {
   const std::string d = Dir(), sweep = Write("s.csv", kSweep);
   ASSERT_EQ(RunPlot("sweep " + sweep + " -o " + d + "/s.svg --width 700 --height 300").code, 0);
-  ASSERT_EQ(RunPlot("sweep " + sweep + " --svg -o " + d + "/s.img --width 700 --height 300").code, 0);
+  ASSERT_EQ(RunPlot("sweep " + sweep + " --svg -o " + d + "/s.img --width 700 --height 300").code,
+            0);
   for (const char* name : {"/s.svg", "/s.img"}) {
     const std::string s = ReadAll(d + name);
     EXPECT_EQ(s.rfind("<?xml", 0), 0u) << name;
@@ -158,8 +159,10 @@ TEST(DatriPlot, ReportWritesEveryFigureItsFolderAllows) {
   fs::create_directories(report);
   std::ofstream(report / "trace.csv") << kTrace;
   std::ofstream(report / "training_progress.jsonl")
-      << R"({"update": 1, "episode_return": 5, "mean_reward": 0.1, "value_loss": 2})" << "\n"
-      << R"({"update": 2, "episode_return": 7, "mean_reward": 0.2, "value_loss": 1})" << "\n";
+      << R"({"update": 1, "episode_return": 5, "mean_reward": 0.1, "value_loss": 2})"
+      << "\n"
+      << R"({"update": 2, "episode_return": 7, "mean_reward": 0.2, "value_loss": 1})"
+      << "\n";
   const Result r = RunPlot("report " + report.string());
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"timeseries.png", "trajectories.png", "training.png"}) {
@@ -180,7 +183,8 @@ TEST(DatriPlot, BadInputNamesTheFileAndTheColumn) {
   EXPECT_NE(r.out.find(sweep + ": no column 't_s'"), std::string::npos) << r.out;
   r = RunPlot("sweep " + ts + " -o " + d + "/b.png");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("no column 'latency_mean_ms' or 'target_speed_mps'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no column 'latency_mean_ms' or 'target_speed_mps'"), std::string::npos)
+      << r.out;
   r = RunPlot("trace " + ts + " -o " + d + "/b.png");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("no column 'agent0_x'"), std::string::npos) << r.out;
@@ -216,7 +220,8 @@ TEST(DatriPlot, MissingGnuplotExits3WithTheInstallHint) {
   for (const char* env : {"DATRI_GNUPLOT=/nonexistent/gnuplot", "PATH=/nonexistent"}) {
     const Result r = RunPlot("sweep " + sweep + " -o " + Dir() + "/m.png", env);
     EXPECT_EQ(r.code, 3) << env;
-    EXPECT_NE(r.out.find("datri-plot needs gnuplot (apt-get install gnuplot-nox)"), std::string::npos)
+    EXPECT_NE(r.out.find("datri-plot needs gnuplot (apt-get install gnuplot-nox)"),
+              std::string::npos)
         << r.out;
   }
 }
