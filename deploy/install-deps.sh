@@ -1,15 +1,21 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package datri needs to build, test and run. Idempotent; fails loudly.
-#   deploy/install-deps.sh [--no-torch]
-#   --no-torch  leave out libtorch and OpenBLAS (for -DDATRI_WITH_TORCH=OFF builds: no trainer,
-#               about 1 GB less); DATRI_WITH_TORCH=OFF in the environment does the same
+#   deploy/install-deps.sh [--no-torch] [--no-tests]
+#   --no-torch  leave out libtorch and OpenBLAS (for -DDATRI_WITH_TORCH=OFF builds: no trainer);
+#               DATRI_WITH_TORCH=OFF in the environment does the same
+#   --no-tests  leave out GoogleTest, Google Benchmark and OpenCV (only the tests and benchmarks
+#               use them), for -DDATRI_BUILD_TESTS=OFF -DDATRI_BUILD_BENCHMARKS=OFF builds;
+#               DATRI_BUILD_TESTS=OFF in the environment does the same
+#   Installed size and time of each mode on a fresh Debian 12: README.md, "Install".
 set -euo pipefail
 
 torch=${DATRI_WITH_TORCH:-ON}
+tests=${DATRI_BUILD_TESTS:-ON}
 for arg in "$@"; do
   case $arg in
     --no-torch) torch=OFF ;;
-    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    --no-tests) tests=OFF ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "install-deps: unknown argument '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -24,16 +30,18 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ca-certificates
   # core libraries
-  libeigen3-dev libopencv-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
+  libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev
   # middleware: Fast DDS 2.9 (+ generator, needs a JRE) and Cyclone DDS 0.10 (+ idlc, ddsperf)
   libfastrtps-dev libfastcdr-dev fastddsgen cyclonedds-dev cyclonedds-tools
-  # tests and benchmarks
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
   # scripts: the LAN and e2e tests use these (namespaces, kernel loss, report formatting)
   iproute2 iptables procps python3
 )
 
+# tests and benchmarks; OpenCV (core, calib3d) is their reference for the camera model and the
+# triangulation. The split packages, not libopencv-dev, which brings contrib, dnn, VTK and Qt.
+[[ $tests == OFF ]] || PACKAGES+=(libgtest-dev libgmock-dev googletest libbenchmark-dev
+                                  libopencv-core-dev libopencv-calib3d-dev)
 # learning: libtorch; OpenBLAS so torch does not fall back to reference BLAS (20x slower)
 [[ $torch == OFF ]] || PACKAGES+=(libtorch-dev libopenblas0-pthread)
 

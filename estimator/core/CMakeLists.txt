@@ -12,5 +12,5 @@ if(DATRI_BUILD_BENCHMARKS)
   add_executable(estimator_bench estimator_bench.cc)
   datri_target_defaults(estimator_bench)
   target_link_libraries(estimator_bench PRIVATE datri_estimator_core benchmark::benchmark
-                                                ${OpenCV_LIBS})
+                                                OpenCV::calib3d)
 endif()

@@ -6,7 +6,7 @@ add_executable(agents_core_test
   yaml_override_test.cc
   yaml_config_test.cc)
 datri_target_defaults(agents_core_test)
-target_link_libraries(agents_core_test PRIVATE datri_agents_core ${OpenCV_LIBS} GTest::gtest_main)
+target_link_libraries(agents_core_test PRIVATE datri_agents_core OpenCV::calib3d GTest::gtest_main)
 gtest_discover_tests(agents_core_test PROPERTIES LABELS unit)
 
 # The agent task layer (records and their noise, rewards) against independent references.

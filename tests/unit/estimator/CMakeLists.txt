@@ -5,7 +5,7 @@ add_executable(estimator_core_test
   metrics_test.cc
   triangulation_test.cc)
 datri_target_defaults(estimator_core_test)
-target_link_libraries(estimator_core_test PRIVATE datri_estimator_core ${OpenCV_LIBS}
+target_link_libraries(estimator_core_test PRIVATE datri_estimator_core OpenCV::calib3d
                                                   GTest::gtest_main)
 gtest_discover_tests(estimator_core_test PROPERTIES LABELS unit)
 
