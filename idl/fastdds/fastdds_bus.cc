@@ -1,6 +1,6 @@
 // Fast DDS 2.9 backend.
 //
-// Configuration (unless BusOptions::profile_file gives an XML profile):
+// Configuration without XML profiles:
 // - transport: one UDPv4 transport restricted to BusOptions::interface (builtin transports, i.e.
 //   shared memory, off: the same path as other vendors and hosts); "" keeps the builtin ones.
 // - discovery: builtin SPDP; unicast initial peers from EffectivePeers() (127.0.0.1 on loopback,
@@ -9,6 +9,19 @@
 //   would silently drop samples of keyed topics), heartbeat period 100 ms (default 3 s),
 //   asynchronous publishing for large-data topics, data sharing off, history memory that may grow
 //   (unbounded sequences).
+//
+// XML profiles, from BusOptions::profile_file and from the files Fast DDS reads by itself
+// (FASTRTPS_DEFAULT_PROFILES_FILE, ./DEFAULT_FASTRTPS_PROFILES.xml), as ROS 2 users expect:
+// - participant: the profile DATRI_DDS_PROFILE_NAME names, else the XML default participant
+//   (is_default_profile); it replaces the transport and discovery settings above. Without
+//   either, the settings above.
+// - writers, readers: a data_writer or data_reader profile named after the topic (e.g.
+//   "datri/episode"); without one, the settings above. The topic table still decides
+//   reliability, durability, history and resource limits (lockstep, the transient-local policy
+//   weights and keyed topics rely on them), asynchronous publishing of large data and data
+//   sharing off; the profile decides the rest (heartbeat and ack timing, lifespan, deadline,
+//   liveliness, latency budget, ...). Topic profiles are not read: Fast DDS 2.9 does not pass a
+//   topic's QoS on to its writers and readers.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -19,10 +32,14 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/attributes/ParticipantAttributes.h>
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
-#include <map>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -36,6 +53,7 @@ namespace {
 
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
+namespace xml = eprosima::fastrtps::xmlparser;
 using eprosima::fastrtps::Duration_t;
 
 constexpr uint32_t kMaxPeersRange = 32;  // participant ids probed per unicast peer
@@ -44,50 +62,83 @@ constexpr uint32_t kMaxPeersRange = 32;  // participant ids probed per unicast p
   throw std::runtime_error("datri bus (fastdds): " + what);
 }
 
+std::string EnvOr(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return (v != nullptr && *v != '\0') ? v : fallback;
+}
+
+// Where the XML profiles came from, for error messages.
+std::string ProfileSources(const BusOptions& options) {
+  return "DATRI_DDS_PROFILE='" + options.profile_file + "', FASTRTPS_DEFAULT_PROFILES_FILE='" +
+         EnvOr("FASTRTPS_DEFAULT_PROFILES_FILE", "") + "'";
+}
+
+// The participant QoS of an XML profile if one applies (see the top of the file).
+bool XmlParticipantQos(const BusOptions& options, dds::DomainParticipantQos* qos) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  const std::string name = EnvOr("DATRI_DDS_PROFILE_NAME", "");
+  if (!name.empty()) {
+    if (factory->get_participant_qos_from_profile(name, *qos) != ReturnCode_t::RETCODE_OK) {
+      Fail("DATRI_DDS_PROFILE_NAME: no participant profile '" + name +
+           "' in the XML profiles loaded (" + ProfileSources(options) + ")");
+    }
+    return true;
+  }
+  eprosima::fastrtps::ParticipantAttributes xml_default;
+  xml::XMLProfileManager::getDefaultParticipantAttributes(xml_default);
+  if (options.profile_file.empty() && xml_default == eprosima::fastrtps::ParticipantAttributes()) {
+    return false;  // no file, or one without an is_default_profile participant
+  }
+  // The factory keeps the default it computed before the last file was loaded until it is reset.
+  factory->set_default_participant_qos(dds::PARTICIPANT_QOS_DEFAULT);
+  factory->get_default_participant_qos(*qos);
+  return true;
+}
+
+// The bus's own participant settings (see the top of the file).
+dds::DomainParticipantQos OwnParticipantQos(const BusOptions& options) {
+  dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
+  pqos.name("datri");
+  auto& discovery = pqos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = Duration_t(10, 0);
+  discovery.leaseDuration_announcementperiod = Duration_t(1, 0);
+  if (!options.interface.empty()) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.push_back(options.interface);
+    udp->maxInitialPeersRange = kMaxPeersRange;
+    udp->sendBufferSize = 1 << 21;
+    udp->receiveBufferSize = 1 << 21;
+    pqos.transport().use_builtin_transports = false;
+    pqos.transport().user_transports.push_back(udp);
+  }
+  for (const std::string& peer : EffectivePeers(options)) {
+    rtps::Locator_t locator;
+    if (!rtps::IPLocator::setIPv4(locator, peer)) Fail("bad peer address '" + peer + "'");
+    locator.kind = LOCATOR_KIND_UDPv4;
+    locator.port = 0;  // 0: the well-known ports of participant ids 0..range-1
+    pqos.wire_protocol().builtin.initialPeersList.push_back(locator);
+  }
+  return pqos;
+}
+
+dds::DomainParticipantQos ParticipantQos(const BusOptions& options) {
+  dds::DomainParticipantQos qos;
+  if (XmlParticipantQos(options, &qos)) return qos;
+  return OwnParticipantQos(options);
+}
+
 // Owns the participant, its publisher/subscriber and topics; shared by the bus and every entity.
 class Context {
  public:
   explicit Context(const BusOptions& options) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    dds::DomainParticipantQos pqos;
-    if (!options.profile_file.empty()) {
-      if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
-        Fail("cannot load XML profiles file '" + options.profile_file + "'");
-      }
-      // The factory keeps the QoS it had before the file was loaded until the default is reset:
-      // resetting reads the file's is_default_profile participant. DATRI_DDS_PROFILE_NAME picks a
-      // named participant profile instead.
-      if (const char* name = std::getenv("DATRI_DDS_PROFILE_NAME"); name && *name) {
-        if (factory->get_participant_qos_from_profile(name, pqos) != ReturnCode_t::RETCODE_OK)
-          Fail("no participant profile '" + std::string(name) + "' in '" +
-               options.profile_file + "'");
-      } else {
-        factory->set_default_participant_qos(dds::PARTICIPANT_QOS_DEFAULT);
-        factory->get_default_participant_qos(pqos);
-      }
-    } else {
-      pqos = dds::PARTICIPANT_QOS_DEFAULT;
-      pqos.name("datri");
-      auto& discovery = pqos.wire_protocol().builtin.discovery_config;
-      discovery.leaseDuration = Duration_t(10, 0);
-      discovery.leaseDuration_announcementperiod = Duration_t(1, 0);
-      if (!options.interface.empty()) {
-        auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-        udp->interfaceWhiteList.push_back(options.interface);
-        udp->maxInitialPeersRange = kMaxPeersRange;
-        udp->sendBufferSize = 1 << 21;
-        udp->receiveBufferSize = 1 << 21;
-        pqos.transport().use_builtin_transports = false;
-        pqos.transport().user_transports.push_back(udp);
-      }
-      for (const std::string& peer : EffectivePeers(options)) {
-        rtps::Locator_t locator;
-        if (!rtps::IPLocator::setIPv4(locator, peer)) Fail("bad peer address '" + peer + "'");
-        locator.kind = LOCATOR_KIND_UDPv4;
-        locator.port = 0;  // 0: the well-known ports of participant ids 0..range-1
-        pqos.wire_protocol().builtin.initialPeersList.push_back(locator);
-      }
+    // Reads FASTRTPS_DEFAULT_PROFILES_FILE (once per process) before any default is queried.
+    factory->load_profiles();
+    if (!options.profile_file.empty() &&
+        factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+      Fail("cannot load XML profiles file '" + options.profile_file + "'");
     }
+    const dds::DomainParticipantQos pqos = ParticipantQos(options);
     participant_ = factory->create_participant(options.domain_id, pqos);
     if (participant_ == nullptr) {
       Fail("cannot create a participant on domain " + std::to_string(options.domain_id) +
@@ -140,6 +191,30 @@ class Context {
   std::map<std::string, dds::Topic*> topics_;
 };
 
+// The QoS of the writer on `topic`: its data_writer profile if the XML has one, else ours.
+dds::DataWriterQos WriterBaseQos(dds::Publisher* publisher, const std::string& topic) {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  eprosima::fastrtps::PublisherAttributes unused;
+  if (xml::XMLProfileManager::fillPublisherAttributes(topic, unused, false) ==
+          xml::XMLP_ret::XML_OK &&
+      publisher->get_datawriter_qos_from_profile(topic, qos) == ReturnCode_t::RETCODE_OK) {
+    return qos;
+  }
+  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+  return qos;
+}
+
+dds::DataReaderQos ReaderBaseQos(dds::Subscriber* subscriber, const std::string& topic) {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  eprosima::fastrtps::SubscriberAttributes unused;
+  if (xml::XMLProfileManager::fillSubscriberAttributes(topic, unused, false) ==
+          xml::XMLP_ret::XML_OK &&
+      subscriber->get_datareader_qos_from_profile(topic, qos) == ReturnCode_t::RETCODE_OK) {
+    return qos;
+  }
+  return dds::DATAREADER_QOS_DEFAULT;
+}
+
 template <class Qos>
 void ApplyCommonQos(const TopicQos& q, Qos* qos) {
   qos->reliability().kind = q.reliability == Reliability::kReliable
@@ -164,9 +239,8 @@ class FastPublisher final : public PublisherImpl {
  public:
   FastPublisher(std::shared_ptr<Context> ctx, const TopicInfo& info) : ctx_(std::move(ctx)) {
     dds::Topic* topic = ctx_->GetTopic<T>(info);
-    dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+    dds::DataWriterQos qos = WriterBaseQos(ctx_->publisher(), std::string(info.name));
     ApplyCommonQos(info.qos, &qos);
-    qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
     if (info.qos.large_data) qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
     writer_ = ctx_->publisher()->create_datawriter(topic, qos);
     if (writer_ == nullptr) Fail("cannot create a writer on '" + std::string(info.name) + "'");
@@ -196,7 +270,7 @@ class FastSubscriber final : public SubscriberImpl {
  public:
   FastSubscriber(std::shared_ptr<Context> ctx, const TopicInfo& info) : ctx_(std::move(ctx)) {
     dds::Topic* topic = ctx_->GetTopic<T>(info);
-    dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+    dds::DataReaderQos qos = ReaderBaseQos(ctx_->subscriber(), std::string(info.name));
     ApplyCommonQos(info.qos, &qos);
     reader_ = ctx_->subscriber()->create_datareader(topic, qos);
     if (reader_ == nullptr) Fail("cannot create a reader on '" + std::string(info.name) + "'");

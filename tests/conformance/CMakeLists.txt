@@ -45,3 +45,14 @@ if(TARGET datri_bus_fastdds AND TARGET datri_bus_cyclonedds)
   gtest_discover_tests(bus_cross_vendor_test
     PROPERTIES LABELS conformance RESOURCE_LOCK datri_dds_domain_42 TIMEOUT 60)
 endif()
+
+# Fast DDS reading FASTRTPS_DEFAULT_PROFILES_FILE: participant and endpoint profiles by name.
+if(TARGET datri_bus_fastdds)
+  add_executable(fastdds_profiles_test fastdds_profiles_test.cc)
+  datri_target_defaults(fastdds_profiles_test)
+  target_link_libraries(fastdds_profiles_test
+    PRIVATE datri_conformance_samples fastrtps GTest::gtest_main)
+  gtest_discover_tests(fastdds_profiles_test
+    PROPERTIES LABELS conformance TIMEOUT 60 ENVIRONMENT
+    "FASTRTPS_DEFAULT_PROFILES_FILE=${CMAKE_CURRENT_SOURCE_DIR}/fastdds_profiles_test.xml")
+endif()
