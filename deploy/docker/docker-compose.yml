@@ -3,7 +3,7 @@
 #
 #   cd deploy/docker && docker compose up --build          (or docker-compose up --build)
 #   DATRI_SCENARIO=smoke docker compose up --build --abort-on-container-exit
-#   docker compose --profile training up                   (adds datri-trainer; torch image)
+#   docker compose --profile training up --build           (adds datri-trainer; torch image)
 #   docker compose -f docker-compose.yml -f docker-compose.direct.yml up   (network: direct)
 #
 # Variables (environment or a .env file next to this file):
@@ -12,8 +12,10 @@
 #   DATRI_SCENARIO_DIR  host folder of scenario files (default: ../scenarios), mounted read-only
 #   DATRI_POLICY_DIR    host folder of policy files (default: ../../trainer/policies)
 #   DATRI_REPORTS       host folder receiving metrics and reports (default: ./reports)
-#   DATRI_IMAGE         image name (default: datri:latest); DATRI_BASE_IMAGE, DATRI_WITH_TORCH,
-#                       DATRI_JOBS: build arguments (see Dockerfile)
+#   DATRI_IMAGE         image of every service but the trainer (default datri:latest; Dockerfile
+#                       target `runtime`, no libtorch)
+#   DATRI_TORCH_IMAGE   image of the trainer (default datri-torch:latest; target `runtime-torch`)
+#   DATRI_BASE_IMAGE, DATRI_JOBS: build arguments (see Dockerfile)
 #   DATRI_DDS_<SERVICE> DDS vendor of one service (fastdds|cyclonedds), e.g. DATRI_DDS_AGENT_1;
 #                       unset: the scenario's system.dds / system.dds_override decide
 #   DATRI_UID, DATRI_GID  user the processes run as (default 0:0), so reports can be yours
@@ -24,17 +26,20 @@
 #                       "" (vendor default interfaces; single-vendor scenarios only), or an address
 version: "3.8"
 
-# Every service names the same image and the same build (so `up --build` works with compose v1
-# and v2 alike; the build runs once, then comes from the cache).
+x-build-args: &build-args
+  BASE_IMAGE: ${DATRI_BASE_IMAGE:-debian:bookworm}
+  DATRI_JOBS: ${DATRI_JOBS:-}
+
+# Every service but the trainer names the same image and the same build (so `up --build` works
+# with compose v1 and v2 alike; the build runs once, then comes from the cache). Only the
+# trainer needs libtorch: it alone uses the torch image, built when its profile is on.
 x-datri: &datri
   image: ${DATRI_IMAGE:-datri:latest}
   build:
     context: ../..
     dockerfile: deploy/docker/Dockerfile
-    args:
-      BASE_IMAGE: ${DATRI_BASE_IMAGE:-debian:bookworm}
-      DATRI_WITH_TORCH: ${DATRI_WITH_TORCH:-ON}
-      DATRI_JOBS: ${DATRI_JOBS:-}
+    target: runtime
+    args: *build-args
   user: "${DATRI_UID:-0}:${DATRI_GID:-0}"
   networks: [datri]
   volumes:
@@ -99,9 +104,15 @@ services:
     command: [datri-estimator, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
-  # Online training only (system.online_training: true, image built with DATRI_WITH_TORCH=ON).
+  # Online training only (system.online_training: true).
   trainer:
     <<: *datri
+    image: ${DATRI_TORCH_IMAGE:-datri-torch:latest}
+    build:
+      context: ../..
+      dockerfile: deploy/docker/Dockerfile
+      target: runtime-torch
+      args: *build-args
     profiles: [training]
     hostname: trainer
     environment:

@@ -7,7 +7,8 @@
 #
 #   --scenario NAME  scenario in deploy/scenarios (default: smoke; needs env.num_agents: 2)
 #   --direct         network: direct (docker-compose.direct.yml: no channel service)
-#   --torch          build with libtorch and datri-trainer (default OFF: much faster)
+#   --torch          also build the torch image (Dockerfile target runtime-torch: libtorch and
+#                    datri-trainer) after the default one (target runtime)
 #   --training       online training in containers: implies --torch, starts the compose profile
 #                    `training` (the trainer service), scenario smoke_training unless --scenario
 #                    names another with system.online_training; checks that the trainer updated
@@ -83,9 +84,10 @@ sock=$work/docker.sock
 export DOCKER_HOST=unix://$sock
 project=datri-e2e-$$
 image=datri:e2e-$$
+torch_image=datri-torch:e2e-$$
 base_image=datri/debian:bookworm-e2e-$$
 # Stable names when the layers are kept, so the next run's build hits the cache.
-(( cache_layers )) && image=datri:e2e base_image=datri/debian:bookworm-e2e
+(( cache_layers )) && image=datri:e2e torch_image=datri-torch:e2e base_image=datri/debian:bookworm-e2e
 dockerd_pid=
 bridge=
 fw_rule=0
@@ -97,7 +99,8 @@ for f in "${extra_compose[@]}"; do compose_files+=(-f "$(realpath "$f")"); done
 profiles=
 (( training )) && profiles=training
 compose() {
-  COMPOSE_PROFILES=$profiles DATRI_IMAGE=$image DATRI_SCENARIO=$scenario DATRI_REPORTS=$work/reports \
+  COMPOSE_PROFILES=$profiles DATRI_IMAGE=$image DATRI_TORCH_IMAGE=$torch_image \
+    DATRI_SCENARIO=$scenario DATRI_REPORTS=$work/reports \
     COMPOSE_PROJECT_NAME=$project "${compose_cmd[@]}" "${compose_files[@]}" "$@"
 }
 
@@ -113,7 +116,7 @@ cleanup() {
   fi
   if [[ -n $dockerd_pid ]] && kill -0 "$dockerd_pid" 2>/dev/null; then
     if (( ! cache_layers )); then
-      docker rmi -f "$image" "$base_image" >/dev/null 2>&1 && info "images removed"
+      docker rmi -f "$image" "$torch_image" "$base_image" >/dev/null 2>&1 && info "images removed"
     fi
     kill "$dockerd_pid"
     for _ in $(seq 1 30); do kill -0 "$dockerd_pid" 2>/dev/null || break; sleep 1; done
@@ -188,25 +191,37 @@ else
 fi
 
 # ---- 3. Image build (context: the repository's files that git does not ignore).
-if (( reuse )) && (( cache_layers )) && docker image inspect "$image" >/dev/null 2>&1; then
-  step "reusing $image from the kept data root (no build)"
-else
-step "building $image (torch $torch; log $work/build.log)"
-tb=$SECONDS
-(cd "$root" && git ls-files -z --cached --others --exclude-standard |
-  tar --null -T - --ignore-failed-read -cf "$work/context.tar" 2>/dev/null) || true
-[[ -s $work/context.tar ]] || fail "could not pack the build context"
-DOCKER_BUILDKIT=0 docker build --network host -f deploy/docker/Dockerfile -t "$image" \
-  --build-arg BASE_IMAGE="$base_image" --build-arg DATRI_WITH_TORCH="$torch" \
-  --build-arg DATRI_JOBS="${DATRI_JOBS:-}" - <"$work/context.tar" >"$work/build.log" 2>&1 &
-build_pid=$!
-while kill -0 $build_pid 2>/dev/null; do
-  sleep 30
-  kill -0 $build_pid 2>/dev/null && info "building... $(grep -E '^Step [0-9]+/[0-9]+|^\[[0-9]+/[0-9]+\]' "$work/build.log" | tail -n1 | cut -c1-100)"
+# build_image TARGET TAG: one Dockerfile target; the second target reuses the first's layers.
+build_image() {
+  local target=$1 tag=$2 tb=$SECONDS build_pid
+  step "building $tag (target $target; log $work/build-$target.log)"
+  DOCKER_BUILDKIT=0 docker build --network host -f deploy/docker/Dockerfile --target "$target" \
+    -t "$tag" --build-arg BASE_IMAGE="$base_image" --build-arg DATRI_JOBS="${DATRI_JOBS:-}" - \
+    <"$work/context.tar" >"$work/build-$target.log" 2>&1 &
+  build_pid=$!
+  while kill -0 $build_pid 2>/dev/null; do
+    sleep 30
+    kill -0 $build_pid 2>/dev/null && info "building... $(grep -E '^Step [0-9]+/[0-9]+|^\[[0-9]+/[0-9]+\]' "$work/build-$target.log" | tail -n1 | cut -c1-100)"
+  done
+  wait $build_pid || { tail -40 "$work/build-$target.log" >&2; fail "image build failed ($target)"; }
+  grep '^collect:' "$work/build-$target.log" | while read -r l; do info "$l"; done
+  info "built in $((SECONDS - tb)) s: $tag $(docker image ls "$tag" --format '{{.Size}}')"
+}
+targets=(runtime)
+if [[ $torch == ON ]]; then targets+=(runtime-torch); fi
+have_images=1
+for t in "${targets[@]}"; do
+  tag=$image; [[ $t == runtime-torch ]] && tag=$torch_image
+  docker image inspect "$tag" >/dev/null 2>&1 || have_images=0
 done
-wait $build_pid || { tail -40 "$work/build.log" >&2; fail "image build failed"; }
-grep '^collect:' "$work/build.log" | while read -r l; do info "$l"; done
-info "built in $((SECONDS - tb)) s: $(docker image ls "$image" --format '{{.Size}}')"
+if (( reuse )) && (( cache_layers )) && (( have_images )); then
+  step "reusing ${targets[*]} images from the kept data root (no build)"
+else
+  (cd "$root" && git ls-files -z --cached --others --exclude-standard |
+    tar --null -T - --ignore-failed-read -cf "$work/context.tar" 2>/dev/null) || true
+  [[ -s $work/context.tar ]] || fail "could not pack the build context"
+  build_image runtime "$image"
+  if [[ $torch == ON ]]; then build_image runtime-torch "$torch_image"; fi
 fi
 
 # ---- 4. Run the scenario.
