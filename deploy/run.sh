@@ -19,7 +19,7 @@ if [[ -f $root/trainer/policies/paper_noisy.policy ]]; then
           --set "system.trainer_config=$root/trainer/configs/online_finetune.yaml")
 fi
 out=${DATRI_OUT:-$root/datri-out/default}
-"$build/deploy/launcher/datri-launch" "$root/deploy/scenarios/default.yaml" \
+"$build/deploy/launcher/datri-launch" --config "$root/deploy/scenarios/default.yaml" \
   "${policy[@]}" --set "system.output=$out" "$@"
 echo
 cat "$out/report/report.md"

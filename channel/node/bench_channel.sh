@@ -19,10 +19,10 @@ run_case() {
   local n=$1 dir="$out/agents$1"
   mkdir -p "$dir"
   local set=(--set env.num_agents="$n" --set system.output="$dir" --set system.dds=cyclonedds)
-  "$build/channel/node/datri-channel" --scenario "$repo/deploy/scenarios/bench16.yaml" "${set[@]}" \
+  "$build/channel/node/datri-channel" --config "$repo/deploy/scenarios/bench16.yaml" "${set[@]}" \
     >"$dir/channel.log" 2>&1 &
   local ch=$!
-  "$build/channel/node/datri-channel-load" --scenario "$repo/deploy/scenarios/bench16.yaml" \
+  "$build/channel/node/datri-channel-load" --config "$repo/deploy/scenarios/bench16.yaml" \
     "${set[@]}" --duration-s "$duration" >"$dir/load.log" 2>&1 || true
   wait "$ch" || true
   echo "== $n agents x 30 Hz"

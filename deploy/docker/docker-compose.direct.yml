@@ -8,22 +8,22 @@ services:
   channel:
     profiles: [emulated]   # never started in direct mode
   target:
-    command: [datri-target, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-target, --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --set, system.network=direct,
               --log-level, "${DATRI_LOG_LEVEL:-info}"]
   agent-0:
-    command: [datri-agent, --id, "0", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-agent, --id, "0", --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --set, system.network=direct,
               --log-level, "${DATRI_LOG_LEVEL:-info}"]
   agent-1:
-    command: [datri-agent, --id, "1", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-agent, --id, "1", --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --set, system.network=direct,
               --log-level, "${DATRI_LOG_LEVEL:-info}"]
   estimator:
-    command: [datri-estimator, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-estimator, --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --set, system.network=direct,
               --log-level, "${DATRI_LOG_LEVEL:-info}"]
   trainer:
-    command: [datri-trainer, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-trainer, --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --set, system.network=direct,
               --log-level, "${DATRI_LOG_LEVEL:-info}"]

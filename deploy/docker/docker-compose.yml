@@ -56,7 +56,7 @@ services:
       DATRI_DDS: ${DATRI_DDS_TARGET:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
       CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
-    command: [datri-target, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-target, --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
   channel:
@@ -66,7 +66,7 @@ services:
       DATRI_DDS: ${DATRI_DDS_CHANNEL:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
       CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
-    command: [datri-channel, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-channel, --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
   agent-0:
@@ -76,7 +76,7 @@ services:
       DATRI_DDS: ${DATRI_DDS_AGENT_0:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
       CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
-    command: [datri-agent, --id, "0", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-agent, --id, "0", --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
   agent-1:
@@ -86,7 +86,7 @@ services:
       DATRI_DDS: ${DATRI_DDS_AGENT_1:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
       CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
-    command: [datri-agent, --id, "1", --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-agent, --id, "1", --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
   estimator:
@@ -96,7 +96,7 @@ services:
       DATRI_DDS: ${DATRI_DDS_ESTIMATOR:-}
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
       CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
-    command: [datri-estimator, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-estimator, --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
   # Online training only (system.online_training: true, image built with DATRI_WITH_TORCH=ON).
@@ -109,7 +109,7 @@ services:
       DATRI_DDS_INTERFACE: ${DATRI_DDS_INTERFACE-auto}
       CYCLONEDDS_URI: ${CYCLONEDDS_URI-<CycloneDDS><Domain Id="any"><General><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>}
       OPENBLAS_NUM_THREADS: "1"
-    command: [datri-trainer, --scenario, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
+    command: [datri-trainer, --config, "deploy/scenarios/${DATRI_SCENARIO:-default}.yaml",
               --set, system.output=/reports, --log-level, "${DATRI_LOG_LEVEL:-info}"]
 
 networks:

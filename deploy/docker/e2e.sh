@@ -288,8 +288,8 @@ if (( training )); then
   progress=$work/reports/trainer/progress.jsonl
   [[ -n ${cids[trainer]:-} ]] || fail "no trainer container (compose profile 'training')"
   [[ -s $progress ]] || { ls -la "$work/reports/trainer" >&2; fail "the trainer wrote no progress.jsonl"; }
-  [[ -s $work/reports/trainer/checkpoint.pt && -s $work/reports/trainer/policy.dpol ]] ||
-    fail "the trainer wrote no checkpoint.pt / policy.dpol"
+  [[ -s $work/reports/trainer/checkpoint.pt && -s $work/reports/trainer/latest.policy ]] ||
+    fail "the trainer wrote no checkpoint.pt / latest.policy"
   grep -Eq "applied policy version [1-9]" "$work/compose.log" || fail "no agent applied a pushed policy version"
   grep -E "applied policy version" "$work/compose.log" | sed 's/^/             /' | head -6
   python3 - "$progress" "$episodes" <<'EOF' || fail "trainer progress check failed"

@@ -259,7 +259,7 @@ run_system() {
   rm -f "$dir"/*.log "$dir"/metrics.json "$dir"/channel.json
   local network ts
   network=$(network_of_run); ts=$(time_scale_of_run)
-  local common=(--scenario "$scenario" --set "env.num_agents=$agents" --set "system.output=$dir"
+  local common=(--config "$scenario" --set "env.num_agents=$agents" --set "system.output=$dir"
                 --set "system.domain_id=77" "${sets[@]}")
   local pids=() names=()
   start() {  # host process-name role cmd...
@@ -378,7 +378,7 @@ cmd_compare() {
   run_system lan "$out/emulated" probe
   loss=$saved_loss; sets=("${saved_sets[@]}")
   python3 "$here/report.py" --loss "$loss" --vendor "$vendor" --discovery "$disc" \
-    --scenario "$scenario" "$out/direct" "$out/emulated" > "$out/report.md"
+    --config "$scenario" "$out/direct" "$out/emulated" > "$out/report.md"
   cat "$out/report.md"
 }
 

@@ -46,14 +46,14 @@ def main():
     ap.add_argument("--loss", type=float, required=True)
     ap.add_argument("--vendor", default="fastdds")
     ap.add_argument("--discovery", default="multicast")
-    ap.add_argument("--scenario", default="")
+    ap.add_argument("--config", default="", help="the scenario file (its name heads the report)")
     ap.add_argument("direct")
     ap.add_argument("emulated")
     a = ap.parse_args()
     runs = {"direct": summary(a.direct), "emulated": summary(a.emulated)}
     p = a.loss
     print("# datri: real network (direct) vs emulated channel\n")
-    print(f"Scenario `{os.path.basename(a.scenario)}`, DDS {a.vendor} ({a.discovery} discovery), "
+    print(f"Scenario `{os.path.basename(a.config)}`, DDS {a.vendor} ({a.discovery} discovery), "
           f"network namespaces on one bridge. direct: `iptables -m statistic --probability {p}` "
           f"DROP on every UDP datagram leaving an agent's host; emulated: datri-channel with "
           f"Bernoulli drop {p} per link and record, fixed 0 s interval (every step sent) and "

@@ -14,13 +14,17 @@ int main(int argc, char** argv) {
   CLI::App app("datri-launch: start every process of a scenario, show progress, write a report",
                "datri-launch");
   datri::deploy::LaunchOptions o;
-  app.add_option("scenario", o.scenario, "scenario YAML file")->required();
+  app.add_option("-c,--config", o.scenario, "scenario YAML file")->check(CLI::ExistingFile);
+  // The scenario as a positional argument was the only spelling before --config: kept, hidden,
+  // so that commands typed from older notes still run, with a warning.
+  std::string positional;
+  app.add_option("scenario", positional)->group("")->check(CLI::ExistingFile)->excludes("--config");
   app.add_option("--set", o.overrides, "override a scenario field: key.path=value (repeatable)");
   app.add_option("--bin-dir", o.bin_dir, "folder of the datri-* binaries");
   app.add_option("--dds", o.dds, "DDS vendor of every process: fastdds | cyclonedds; inproc: every node a "
                  "thread of this process, no DDS")
       ->check(CLI::IsMember({"fastdds", "cyclonedds", "inproc"}));
-  app.add_option("--report", o.report_dir, "report folder (default <system.output>/report)");
+  app.add_option("-o,--out", o.report_dir, "report folder (default: <system.output>/report)");
   app.add_option("--log-level", o.log_level, "log level of the processes")
       ->check(CLI::IsMember(datri::LogLevelNames()));
   app.add_flag("--lockstep", o.lockstep,
@@ -30,6 +34,15 @@ int main(int argc, char** argv) {
                "print the whole scenario (defaults, world and --set applied) as YAML that "
                "datri-launch reads back, and exit");
   DATRI_PARSE_COMMAND_LINE(app, argc, argv);
+  if (!positional.empty()) {
+    std::cerr << "datri-launch: warning: the scenario as a positional argument is deprecated; "
+                 "use --config " << positional << "\n";
+    o.scenario = positional;
+  }
+  if (o.scenario.empty()) {
+    std::cerr << "datri-launch: --config is required\nRun with --help for more information.\n";
+    return datri::kUsageErrorExit;
+  }
   try {
     spdlog::set_default_logger(spdlog::stderr_color_mt("datri-launch"));
     datri::runtime::InstallStopHandler();

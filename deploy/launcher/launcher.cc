@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agents/core/base/build_info.h"
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_config.h"
 #include "agents/node/agent_node.h"
@@ -121,7 +122,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
       c.body = std::move(body);
     } else {
       c.dds = sc.DdsFor(name);
-      c.argv = {FindBinary(bin, o, self_path), "--scenario", o.scenario, "--log-level", o.log_level};
+      c.argv = {FindBinary(bin, o, self_path), "--config", o.scenario, "--log-level", o.log_level};
       for (const auto& s : overrides) {
         c.argv.push_back("--set");
         c.argv.push_back(s);
@@ -266,6 +267,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   fs::create_directories(report);
   nlohmann::json j;
   j["scenario"] = o.scenario;
+  AddBuildInfo(j);
   j["env"] = world::SummarizeEnvConfig(sc.env);
   j["metrics"] = ReadJson(out / "metrics.json");
   j["channel"] = ReadJson(out / "channel.json");
@@ -274,9 +276,10 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   j["failures"] = failures;
   std::ofstream(report / "report.json") << j.dump(2) << "\n";
   // The scenario as run, every field with the overrides applied: a complete scenario file.
-  std::ofstream(report / "scenario.yaml") << ToYamlText(sc);
+  std::ofstream(report / "scenario.yaml") << "# " << BuildInfoText() << "\n" << ToYamlText(sc);
   std::ofstream md(report / "report.md");
-  md << "# datri run: " << o.scenario << "\n\n" << world::SummarizeEnvConfig(sc.env) << "\n\n";
+  md << "# datri run: " << o.scenario << "\n\n" << BuildInfoText() << "\n\n"
+     << world::SummarizeEnvConfig(sc.env) << "\n\n";
   if (j["metrics"].is_object()) {
     const auto& a = j["metrics"]["aggregate"];
     char row[512];

@@ -223,7 +223,9 @@ bool Finite(const bus::Detection& m) {
 bool Finite(const bus::TargetState& m) { return AllFinite(m.p_W) && AllFinite(m.v_W); }
 
 void AddNodeOptions(CLI::App& app, NodeArgs& args) {
-  app.add_option("--scenario", args.scenario, "scenario YAML file")->required();
+  app.add_option("-c,--config", args.scenario, "scenario YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--set", args.overrides, "override a scenario field: key.path=value (repeatable)");
   app.add_option("--log-level", args.log_level, "trace|debug|info|warn|error|critical|off")
       ->check(CLI::IsMember(LogLevelNames()));

@@ -15,9 +15,14 @@ set(_sc ${PROJECT_SOURCE_DIR}/deploy/scenarios)
 set(_deps datri-agent datri-target datri-channel datri-estimator)
 # datri-launch --print-config: the whole scenario as run, read back to the same scenario.
 add_test(NAME launch_print_config_reads_back
-         COMMAND sh -c "d=$(mktemp -d) && $0 $1 --print-config --set system.episodes=3 > $d/a.yaml && grep -q 'episodes: 3' $d/a.yaml && $0 $d/a.yaml --print-config > $d/b.yaml && cmp $d/a.yaml $d/b.yaml"
+         COMMAND sh -c "d=$(mktemp -d) && $0 --config $1 --print-config --set system.episodes=3 > $d/a.yaml && grep -q 'episodes: 3' $d/a.yaml && $0 --config $d/a.yaml --print-config > $d/b.yaml && cmp $d/a.yaml $d/b.yaml"
                  ${_launch} ${_sc}/default.yaml)
 set_tests_properties(launch_print_config_reads_back PROPERTIES LABELS unit TIMEOUT 60)
+# --set keys with or without their section (system., env.) give the same scenario.
+add_test(NAME launch_set_keys_without_section
+         COMMAND sh -c "d=$(mktemp -d) && $0 --config $1 --print-config --set episodes=4 --set spawn.max_pointing_error_deg=40 > $d/a.yaml && $0 --config $1 --print-config --set system.episodes=4 --set env.spawn.max_pointing_error_deg=40 > $d/b.yaml && cmp $d/a.yaml $d/b.yaml && grep -q '^  episodes: 4$' $d/a.yaml && grep -q '^    max_pointing_error_deg: 40$' $d/a.yaml"
+                 ${_launch} ${_sc}/default.yaml)
+set_tests_properties(launch_set_keys_without_section PROPERTIES LABELS unit TIMEOUT 60)
 if(DATRI_WITH_FASTDDS)
   add_test(NAME integration_smoke_fastdds COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml channel 141)
   add_test(NAME integration_kill_agent COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml kill 144)

@@ -10,7 +10,7 @@ usage() { sed -n '2,/^[^#]/{/^#/{s/^# \{0,1\}//;p}}' "$0"; }
 case "${1:-}" in -h | --help) usage; exit 0 ;; esac
 [[ $# -ge 4 ]] || { usage >&2; exit 2; }
 agent=$1 scenario=$2 policy=$3 domain=$4
-common=(--scenario "$scenario" --id 0 --set "system.domain_id=$domain"
+common=(--config "$scenario" --id 0 --set "system.domain_id=$domain"
         --set "system.policy=$policy")
 out=$(timeout 30 "$agent" "${common[@]}" --set env.observation.monocular_fallback=true 2>&1)
 rc=$?

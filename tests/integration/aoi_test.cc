@@ -175,7 +175,7 @@ TEST(IntegrationAoi, AgeOfInformationMatchesTheConfiguredChannel) {
   auto link_sub = bus->Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState);
   auto transition_sub = bus->Subscriber<bus::Transition>(bus::kTopicTransition);
 
-  std::vector<std::string> argv = {DATRI_LAUNCH_EXE, DATRI_SCENARIO_FILE, "--log-level", "warn"};
+  std::vector<std::string> argv = {DATRI_LAUNCH_EXE, "--config", DATRI_SCENARIO_FILE, "--log-level", "warn"};
   for (const std::string& s : sets) {
     argv.push_back("--set");
     argv.push_back(s);

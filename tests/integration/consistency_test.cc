@@ -74,7 +74,7 @@ TEST(IntegrationConsistency, DistributedMatchesVectorizedEnvironment) {
   ASSERT_DOUBLE_EQ(sc.env.episode_s, kEpisodeS);
 
   // ---- Distributed run.
-  std::vector<std::string> argv = {DATRI_LAUNCH_EXE, DATRI_SCENARIO_FILE, "--log-level", "warn"};
+  std::vector<std::string> argv = {DATRI_LAUNCH_EXE, "--config", DATRI_SCENARIO_FILE, "--log-level", "warn"};
   for (const std::string& s : sets) {
     argv.push_back("--set");
     argv.push_back(s);

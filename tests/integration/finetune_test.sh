@@ -17,7 +17,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 cd "$root"
-"$launcher" "$scenario" --set "system.output=$out/run" --set "system.domain_id=$domain" \
+"$launcher" --config "$scenario" --set "system.output=$out/run" --set "system.domain_id=$domain" \
   --set system.episodes=4 >"$out/log" 2>&1
 rc=$?
 grep -E "datri-trainer\] \[info\] (update|trainer config|the first)" "$out/log"

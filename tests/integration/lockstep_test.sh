@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Lockstep equality: the distributed system on the step-locked clock reproduces the vectorized
 # simulator exactly. Runs
-#   datri-launch SCENARIO --lockstep --trace a.csv          (every process, over DDS)
+#   datri-launch --config SCENARIO --lockstep --trace a.csv          (every process, over DDS)
 #   datri-eval --config SCENARIO --envs 1 --seed S --trace b.csv   (one world, in process)
 # for the scenario's seed and episodes, in the default (`paper`) world whatever world the
 # scenario names (its hidden targets, correlated misses and correlated pose noise are the state
@@ -22,7 +22,7 @@ trap 'rm -rf "$out"' EXIT
 episodes=2
 seed=$(sed -n 's/^ *seed: *\([0-9]*\).*/\1/p' "$scenario" | head -1)
 seed=${seed:-1}
-"$launcher" "$scenario" --lockstep --trace "$out/a.csv" --set "system.output=$out/run" \
+"$launcher" --config "$scenario" --lockstep --trace "$out/a.csv" --set "system.output=$out/run" \
   --set "system.domain_id=$domain" --set "system.episodes=$episodes" \
   --set "system.policy=$policy" --set env.world=paper "$@" >"$out/launch.log" 2>&1
 rc=$?

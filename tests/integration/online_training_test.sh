@@ -17,16 +17,16 @@ launcher=$1 trainer=$2 scenario=$3 domain=$4
 shift 4
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-"$trainer" --scenario "$scenario" --export-init "$out/init.dpol" --log-level warn "$@" ||
+"$trainer" --config "$scenario" --export-init "$out/init.policy" --log-level warn "$@" ||
   { echo "FAIL: --export-init"; exit 1; }
-"$launcher" "$scenario" --set "system.output=$out/run" --set "system.domain_id=$domain" \
-  --set system.online_training=true --set "system.policy=$out/init.dpol" \
+"$launcher" --config "$scenario" --set "system.output=$out/run" --set "system.domain_id=$domain" \
+  --set system.online_training=true --set "system.policy=$out/init.policy" \
   --set system.episodes=3 "$@" >"$out/log" 2>&1
 rc=$?
 grep -E "datri-trainer\] \[info\] update|applied policy" "$out/log"
 [[ $rc -eq 0 ]] || { echo "FAIL: launcher exit $rc"; tail -40 "$out/log"; exit 1; }
 grep -Eq "applied policy version [1-9]" "$out/log" || { echo "FAIL: no agent applied a new version"; exit 1; }
-[[ -s $out/run/trainer/checkpoint.pt && -s $out/run/trainer/policy.dpol ]] ||
+[[ -s $out/run/trainer/checkpoint.pt && -s $out/run/trainer/latest.policy ]] ||
   { echo "FAIL: checkpoint or policy file missing"; ls -la "$out/run/trainer"; exit 1; }
 python3 - "$out/run/trainer/progress.jsonl" <<'PY'
 import json, math, sys

@@ -16,7 +16,7 @@ launcher=$1 scenario=$2 mode=$3 domain=$4
 shift 4
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-args=("$scenario" --set "system.output=$out" --set "system.domain_id=$domain" "$@")
+args=(--config "$scenario" --set "system.output=$out" --set "system.domain_id=$domain" "$@")
 
 if [[ $mode == kill ]]; then
   "$launcher" "${args[@]}" --set system.episodes=3 >"$out/log" 2>&1 &

@@ -16,11 +16,16 @@ int main(int argc, char** argv) {
   datri::trainer::TrainerNodeOptions o;
   std::string export_init;
   datri::runtime::AddNodeOptions(app, args);
-  app.add_option("--init", o.init, "policy file to start from (default: the scenario's system.policy)");
+  app.add_option("--init-policy", o.init,
+                 "policy file to start from (default: the scenario's system.policy)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--from-scratch", o.from_scratch,
                "fresh actor weights (shapes and observation statistics of the init file, if any)");
-  app.add_option("--config", o.config, "TrainConfig YAML (root mapping or its 'trainer' key)");
-  app.add_option("--output", o.output, "folder for checkpoint.pt, policy.dpol, progress.jsonl "
+  app.add_option("--trainer-config", o.config,
+                 "TrainConfig YAML (root mapping or its 'trainer' key; default: the scenario's "
+                 "system.trainer_config)")
+      ->check(CLI::ExistingFile);
+  app.add_option("-o,--out", o.output, "folder for checkpoint.pt, latest.policy, progress.jsonl "
                                        "(default: <system.output>/trainer)");
   app.add_option("--batch-episodes", o.batch_episodes, "episodes of sequences per update")
       ->check(CLI::Range(1, 10000));

@@ -15,7 +15,7 @@
 // keep their gap-free prefix; sequences whose behaviour policy is more than max_lag versions
 // behind are dropped and counted. Every `batch_episodes` episodes' worth of complete sequences
 // (batch_episodes x num_agents) runs Trainer::UpdateFromSequences, then publishes the weights,
-// writes <output>/checkpoint.pt and <output>/policy.dpol atomically and appends a line to
+// writes <output>/checkpoint.pt and <output>/latest.policy atomically and appends a line to
 // <output>/progress.jsonl. It exits 0 after the scenario's last episode (a final update with
 // whatever is complete).
 #pragma once

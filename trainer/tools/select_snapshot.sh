@@ -7,7 +7,7 @@
 #   trainer/tools/select_snapshot.sh RUN_DIR [--episodes E] [--seed S] [--by rmse|tri_valid]
 #                                    [--min-valid PCT] [--bin DIR] [--threads T]
 #
-#   RUN_DIR        a datri-train output folder (env.yaml, snapshots/*.datri, policy.datri)
+#   RUN_DIR        a datri-train output folder (env.yaml, snapshots/*.policy, final.policy)
 #   --episodes E   evaluation episodes per snapshot (default 400)
 #   --seed S       evaluation seed (default 1000, a validation seed: the tables use 1)
 #   --by M         rmse (lowest RMSE, default) or tri_valid (highest validity)
@@ -15,7 +15,7 @@
 #   --bin DIR      directory holding datri-eval (default: build/trainer/tools)
 #
 # Writes RUN_DIR/selection.md (one row per snapshot) and RUN_DIR/selection.json, copies the
-# winner to RUN_DIR/policy_selected.datri and prints its name. Exit 2 on bad arguments, 1 when
+# winner to RUN_DIR/selected.policy and prints its name. Exit 2 on bad arguments, 1 when
 # no snapshot qualifies.
 set -euo pipefail
 export OPENBLAS_NUM_THREADS=1
@@ -40,14 +40,14 @@ done
 [[ -x $bin/datri-eval ]] || { echo "select_snapshot.sh: $bin/datri-eval not found (use --bin)" >&2; exit 2; }
 [[ -f $run/env.yaml ]] || { echo "select_snapshot.sh: $run/env.yaml not found (not a datri-train folder?)" >&2; exit 2; }
 shopt -s nullglob
-snaps=("$run"/snapshots/*.datri)
-[[ -f $run/policy.datri ]] && snaps+=("$run/policy.datri")
+snaps=("$run"/snapshots/*.policy)
+[[ -f $run/final.policy ]] && snaps+=("$run/final.policy")
 (( ${#snaps[@]} )) || { echo "select_snapshot.sh: no snapshots in $run/snapshots (datri-train --snapshot-every)" >&2; exit 1; }
 
 mkdir -p "$run/selection"
 jsons=()
 for p in "${snaps[@]}"; do
-  name=$(basename "$p" .datri)
+  name=$(basename "$p" .policy)
   "$bin/datri-eval" --config "$run/env.yaml" --policy "$p" --name "$name" --episodes "$episodes" \
     --seed "$seed" --threads "$threads" --quiet --json "$run/selection/$name.json" >/dev/null
   jsons+=("$run/selection/$name.json")
@@ -70,12 +70,12 @@ if not ok:
     print(f"select_snapshot.sh: no snapshot has tri valid >= {min_valid} %", file=sys.stderr)
     sys.exit(1)
 best = min(ok, key=lambda r: r[1]) if by == "rmse" else max(ok, key=lambda r: r[2])
-path = os.path.join(run, "snapshots", best[0] + ".datri")
+path = os.path.join(run, "snapshots", best[0] + ".policy")
 if not os.path.exists(path):
-    path = os.path.join(run, best[0] + ".datri")
-shutil.copyfile(path, os.path.join(run, "policy_selected.datri"))
+    path = os.path.join(run, best[0] + ".policy")
+shutil.copyfile(path, os.path.join(run, "selected.policy"))
 json.dump({"by": by, "min_valid": min_valid, "selected": best[0], "rows": [
     {"snapshot": r[0], "rmse_m": r[1], "tri_valid_pct": r[2], "track_loss": r[3]} for r in rows]},
     open(os.path.join(run, "selection.json"), "w"), indent=2)
-print(f"{best[0]}: RMSE {best[1]:.3f} m, tri valid {best[2]:.1f} % -> {run}/policy_selected.datri")
+print(f"{best[0]}: RMSE {best[1]:.3f} m, tri valid {best[2]:.1f} % -> {run}/selected.policy")
 PY

@@ -63,10 +63,10 @@ for c in $conditions; do
   mkdir -p "$out/$c"
   echo "=== $c: training (${budget[*]}, $envs worlds)"
   "$bin/datri-train" --config "$cfg" --out "$out/$c" --envs "$envs" --threads "$threads" \
-    "${budget[@]}" ${sets[@]+"${sets[@]}"} --no-tty 2>&1 | tee "$out/$c/train.log" | grep -E "stopped|error" || true
-  [[ -f "$out/$c/policy.datri" ]] || { echo "train_all.sh: $c produced no policy" >&2; exit 1; }
+    "${budget[@]}" ${sets[@]+"${sets[@]}"} --quiet 2>&1 | tee "$out/$c/train.log" | grep -E "stopped|error" || true
+  [[ -f "$out/$c/final.policy" ]] || { echo "train_all.sh: $c produced no policy" >&2; exit 1; }
   echo "=== $c: evaluating ($episodes episodes at full difficulty)"
-  "$bin/datri-eval" --config "$out/$c/env.yaml" --policy "$out/$c/policy.datri" --name "$c" \
+  "$bin/datri-eval" --config "$out/$c/env.yaml" --policy "$out/$c/final.policy" --name "$c" \
     --episodes "$episodes" --threads "$threads" --quiet --json "$out/$c/eval.json" \
     > "$out/$c/eval.md"
   rows+=("$out/$c/eval.json")

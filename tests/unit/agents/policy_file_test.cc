@@ -103,6 +103,28 @@ TEST(PolicyFile, RoundTripAndGruForwardMatchesScalarReference) {
   }
 }
 
+// Files written before the one extension (.datri from datri-train, .dpol from datri-trainer)
+// keep loading: the reader goes by the content, never by the name.
+TEST(PolicyFile, ReadsTheSameContentWhateverTheExtension) {
+  const PolicyFile f = SmallGru(5);
+  const std::string bytes = SerializePolicyFile(f);
+  const std::string dir = ::testing::TempDir();
+  for (const char* name : {"p.policy", "p.datri", "p.dpol", "p_no_extension"}) {
+    const std::string path = dir + "/" + name;
+    {
+      std::FILE* out = std::fopen(path.c_str(), "wb");
+      ASSERT_NE(out, nullptr) << path;
+      ASSERT_EQ(std::fwrite(bytes.data(), 1, bytes.size(), out), bytes.size());
+      std::fclose(out);
+    }
+    const PolicyFile back = ReadPolicyFile(path);
+    EXPECT_EQ(back.policy_version, f.policy_version) << name;
+    EXPECT_EQ(back.config_hash, f.config_hash) << name;
+    EXPECT_EQ(back.Tensor("head.weight").data, f.Tensor("head.weight").data) << name;
+    std::remove(path.c_str());
+  }
+}
+
 std::string LoadError(const std::string& bytes) {
   try {
     Policy::FromFile(ParsePolicyFile(bytes, "test.pol"), "test.pol");

@@ -15,7 +15,7 @@ trap 'rm -rf "$dir"' EXIT
   --set env.spawn.max_pointing_error_deg=90 --set trainer.concurrent_critic=false \
   --out "$dir/t" > "$dir/log" 2>&1 || {
   cat "$dir/log"; exit 1; }
-for f in table2.md table2.json scripted.json noisy/eval.json noisy/policy.datri; do
+for f in table2.md table2.json scripted.json noisy/eval.json noisy/final.policy; do
   [[ -s "$dir/t/$f" ]] || { echo "missing $f"; cat "$dir/log"; exit 1; }
 done
 grep -q "max_pointing_error_deg: 90" "$dir/t/noisy/env.yaml" || { echo "override not in env.yaml"; exit 1; }
