@@ -67,13 +67,8 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& file) {
 }
 
 Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("cannot read scenario '" + file + "': " + e.what());
-  }
-  ApplyYamlOverrides(root, overrides);
+  YAML::Node root = ReadYamlFile(file);
+  ApplyYamlOverrides(root, overrides, SectionsOf<Scenario>());
   return ScenarioFromYaml(root, file);
 }
 

@@ -50,7 +50,8 @@ struct Args {
   int checkpoint_every = -1;
   int snapshot_every = 0;
   long long seed = -1;
-  bool no_tty = false;
+  bool quiet = false;
+  bool print_config = false;
   double curriculum_fit = -1.0;
   // benchmark
   bool benchmark = false;
@@ -86,7 +87,8 @@ double MeanLevel(const datri::world::CurriculumLevels& l) {
 // back), headed by the file and the assignments it came from.
 std::string RunFileText(const std::string& config, const std::vector<std::string>& sets,
                         const TrainFile& tf) {
-  std::string text = "# " + (config.empty() ? std::string("(defaults)") : config);
+  std::string text = "# " + datri::BuildInfoText() + "\n# " +
+                     (config.empty() ? std::string("(defaults)") : config);
   for (const std::string& o : sets) text += " --set " + o;
   return text + "\n" + TrainFileToYaml(tf);
 }
@@ -153,13 +155,14 @@ int Benchmark(const TrainFile& tf, const Args& a) {
 int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
           const std::string& command) {
   fs::create_directories(a.out);
-  std::ofstream((fs::path(a.out) / "command.txt").string(), std::ios::app) << command << "\n";
+  std::ofstream((fs::path(a.out) / "command.txt").string(), std::ios::app)
+      << command << "  # " << datri::BuildInfoText() << "\n";
   const std::string ckpt = (fs::path(a.out) / "checkpoint.pt").string();
-  const std::string policy_path = (fs::path(a.out) / "policy.datri").string();
+  const std::string policy_path = (fs::path(a.out) / "final.policy").string();
   const std::string env_yaml = (fs::path(a.out) / "env.yaml").string();
   const std::string curve_path = (fs::path(a.out) / "curves.csv").string();
   std::ofstream((fs::path(a.out) / "train.yaml").string()) << config_text;
-  std::ofstream(env_yaml) << datri::ToYamlText(tf.env);
+  std::ofstream(env_yaml) << "# " << datri::BuildInfoText() << "\n" << datri::ToYamlText(tf.env);
 
   VectorEnv venv(tf.env, tf.run.envs, tf.run.env_threads);
   TimedEnv env(venv);
@@ -205,7 +208,7 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
   if (tf.run.steps <= 0 && tf.run.wall_s <= 0)
     spdlog::warn("no budget set (--steps / --wall): training runs until interrupted (Ctrl-C)");
 
-  const bool tty = !a.no_tty && isatty(fileno(stderr));
+  const bool tty = !a.quiet && isatty(fileno(stderr));
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t start_step = trainer.global_step() / N;
   double last_update_s = 0.0;
@@ -285,7 +288,7 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
     if (a.snapshot_every > 0 && s.update % a.snapshot_every == 0) {
       fs::create_directories(fs::path(a.out) / "snapshots");
       trainer.ExportPolicy(
-          (fs::path(a.out) / "snapshots" / fmt::format("update_{:06d}.datri", s.update)).string());
+          (fs::path(a.out) / "snapshots" / fmt::format("update_{:06d}.policy", s.update)).string());
     }
   }
   if (tty) std::fprintf(stderr, "\n");
@@ -313,15 +316,17 @@ int main(int argc, char** argv) {
   CLI::App app{"datri-train: MAPPO training of the shared datri policy on the vectorized "
                "environment (curriculum, checkpoints, training curves, policy export)"};
   Args a;
-  app.add_option("--config,-c", a.config,
+  app.add_option("-c,--config", a.config,
                  "run YAML with sections env: (datri::world::EnvConfig), trainer: (TrainConfig), run: (budget)")
       ->check(CLI::ExistingFile);
-  app.add_option("--out,-o", a.out, "run directory (checkpoint.pt, curves.csv, policy.datri, "
+  app.add_option("-o,--out", a.out, "run directory (checkpoint.pt, curves.csv, final.policy, "
                                     "env.yaml, train.yaml)")->capture_default_str();
   app.add_option("--set", a.overrides,
-                 "override one field of the run file, KEY=VALUE with a dotted key, e.g. "
-                 "--set env.spawn.max_pointing_error_deg=90 (repeatable; the value is YAML; "
-                 "train.yaml in the run directory records the result)");
+                 "override one field of the run file, KEY=VALUE with a dotted key, its section "
+                 "(env, trainer, run) optional where only one section has the field: "
+                 "spawn.max_pointing_error_deg=90 is env.spawn.max_pointing_error_deg=90 "
+                 "(repeatable; the value is YAML; train.yaml in the run directory records the "
+                 "result)");
   app.add_option("--resume", a.resume, "continue from this checkpoint (same config)")
       ->check(CLI::ExistingFile);
   app.add_option("--init-policy", a.init_policy,
@@ -345,16 +350,20 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1'000'000));
   app.add_option("--snapshot-every", a.snapshot_every,
                  "also export the policy every this many updates to <out>/snapshots/"
-                 "update_NNNNNN.datri (0: none), to pick a policy by datri-eval's metrics, which "
+                 "update_NNNNNN.policy (0: none), to pick a policy by datri-eval's metrics, which "
                  "the training return does not track")->check(CLI::Range(0, 1'000'000));
   app.add_option("--seed", a.seed, "seed (default trainer.seed)")
       ->check(CLI::Range(0LL, 1LL << 62));
   app.add_option("--curriculum-fit", a.curriculum_fit,
                  "set env.curriculum.step_scale so the last ramp ends at this fraction of the "
                  "--steps budget (needs a step budget)")->check(CLI::Range(0.01, 1.0));
-  app.add_flag("--no-tty", a.no_tty, "log lines instead of the updating progress line");
+  app.add_flag("-q,--quiet", a.quiet, "no updating progress line: progress as log lines");
+  app.add_flag("--print-config", a.print_config,
+               "print the whole run file (defaults, --config, --set and the budget flags "
+               "applied) as YAML that --config reads back, and exit");
   app.add_flag("--benchmark", a.benchmark, "measure training throughput and its breakdown");
-  app.add_option("--bench-envs", a.bench_envs, "worlds per benchmark case")->delimiter(',');
+  app.add_option("--bench-envs", a.bench_envs, "worlds per benchmark case")->delimiter(',')
+      ->check(CLI::Range(1, 65536));
   app.add_option("--bench-updates", a.bench_updates, "timed updates per case")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   DATRI_PARSE_COMMAND_LINE(app, argc, argv);
@@ -364,7 +373,7 @@ int main(int argc, char** argv) {
   try {
     YAML::Node root = a.config.empty() ? YAML::Node() : datri::ReadYamlFile(a.config);
     std::vector<std::string> sets = Assignments(a);
-    datri::ApplyYamlOverrides(root, sets);
+    datri::ApplyYamlOverrides(root, sets, datri::SectionsOf<TrainFile>());
     TrainFile tf = LoadTrainFile(root);
     if (a.curriculum_fit > 0) {
       sets.push_back(fmt::format("env.curriculum.step_scale={}",
@@ -373,6 +382,10 @@ int main(int argc, char** argv) {
       tf = LoadTrainFile(root);
       spdlog::info("curriculum: step_scale {:.5g} (last ramp ends at global step {:.0f})",
                    tf.env.curriculum.step_scale, a.curriculum_fit * tf.run.steps);
+    }
+    if (a.print_config) {
+      std::printf("%s", TrainFileToYaml(tf).c_str());
+      return 0;
     }
     if (a.benchmark) {
       if (a.bench_envs.empty()) a.bench_envs = {1024, 4096};

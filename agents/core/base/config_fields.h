@@ -20,6 +20,8 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/enum_names.h"
@@ -81,6 +83,44 @@ template <Visitable T>
 void ValidateFields(const T& config, std::string_view path) {
   FieldValidator v(path);
   VisitFields(config, v);
+}
+
+namespace config_detail {
+// Collects the names of the visited fields and, for those that are structs, the names of their
+// own fields.
+class NameCollector {
+ public:
+  template <class T, class... Checks>
+  void operator()(std::string_view key, const T&, const Checks&...);
+  std::vector<std::string> names;
+  std::vector<std::pair<std::string, std::vector<std::string>>> sections;
+};
+}  // namespace config_detail
+
+// The YAML keys of a struct's fields, in visiting order (from its defaults: a field visited only
+// under some setting of another is listed when the defaults visit it).
+template <Visitable T>
+std::vector<std::string> FieldNames() {
+  const T defaults{};
+  config_detail::NameCollector c;
+  VisitFields(defaults, c);
+  return c.names;
+}
+
+// The sections of a configuration file whose root is T: each field of T that is itself a struct,
+// with the names of its fields ({"env", {"num_agents", "dt_s", ...}}, {"system", {...}}).
+template <Visitable T>
+std::vector<std::pair<std::string, std::vector<std::string>>> SectionsOf() {
+  const T defaults{};
+  config_detail::NameCollector c;
+  VisitFields(defaults, c);
+  return c.sections;
+}
+
+template <class T, class... Checks>
+void config_detail::NameCollector::operator()(std::string_view key, const T&, const Checks&...) {
+  names.emplace_back(key);
+  if constexpr (Visitable<T>) sections.emplace_back(std::string(key), FieldNames<T>());
 }
 
 }  // namespace datri

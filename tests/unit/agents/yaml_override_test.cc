@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <string>
+#include <utility>
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_override.h"
@@ -82,6 +84,92 @@ TEST(YamlOverride, ThroughAScalarFailsAtThatField) {
   YAML::Node unchanged = YAML::Clone(root);
   EXPECT_THROW(ApplyYamlOverrides(unchanged, {"env.episode_s.x=1"}), ConfigError);
   EXPECT_EQ(unchanged["env"]["episode_s"].as<int>(), 30);
+}
+
+// --set with or without the leading section (QualifyAssignment), on sections shaped like a
+// scenario's: the short key builds the same tree as the full one.
+const ConfigSections kSections = {{"env", {"num_agents", "spawn", "seed"}},
+                                  {"system", {"episodes", "seed", "policy"}},
+                                  {"run", {"envs"}}};
+
+std::string SetError(const std::string& assignment) {
+  try {
+    YAML::Node root;
+    ApplyYamlOverrides(root, {assignment}, kSections);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SetSections, KeyWithoutItsSectionIsTheSameAssignment) {
+  const std::pair<const char*, const char*> pairs[] = {
+      {"spawn.max_pointing_error_deg=90", "env.spawn.max_pointing_error_deg=90"},
+      {"episodes=5", "system.episodes=5"},
+      {"envs=8", "run.envs=8"},
+      {"spawn={min_range_m: 3}", "env.spawn={min_range_m: 3}"}};
+  for (const auto& [short_key, full_key] : pairs) {
+    YAML::Node a, b, by_root;
+    ApplyYamlOverrides(a, {short_key}, kSections);
+    ApplyYamlOverrides(b, {full_key}, kSections);
+    ApplyYamlOverrides(by_root, {full_key});  // a full key is a path from the root, as before
+    EXPECT_EQ(Text(a), Text(b)) << short_key;
+    EXPECT_EQ(Text(b), Text(by_root)) << full_key;
+  }
+}
+
+TEST(SetSections, FieldOfSeveralSectionsNeedsItsSection) {
+  EXPECT_EQ(SetError("seed=3"), "seed: is a field of several sections; write env.seed or system.seed");
+  EXPECT_EQ(SetError("system.seed=3"), "");
+}
+
+TEST(SetSections, UnknownNameSuggestsTheClosestSectionOrField) {
+  EXPECT_EQ(SetError("epsiodes=5"),
+            "epsiodes: unknown section or field (did you mean 'episodes'?)");
+  EXPECT_EQ(SetError("sytem.episodes=5"),
+            "sytem.episodes: unknown section or field (did you mean 'system'?)");
+  EXPECT_EQ(SetError("throughput=5"), "throughput: unknown section or field");
+}
+
+TEST(SetSections, ASectionAloneIsNotAField) {
+  EXPECT_EQ(SetError("env=3"), "env: is a section; set one of its fields, e.g. env.num_agents=...");
+}
+
+// ReadYamlFile rejects a key given twice in any mapping of the file, naming the file, the line
+// of the second key and the dotted path (yaml-cpp itself keeps both and answers with the first).
+std::string FileError(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    EXPECT_NE(f, nullptr);
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  }
+  std::string error;
+  try {
+    ReadYamlFile(path);
+  } catch (const ConfigError& e) {
+    error = e.what();
+  }
+  std::remove(path.c_str());
+  return error.empty() ? error : error.substr(::testing::TempDir().size() + 1);
+}
+
+TEST(YamlFile, DuplicateKeyNamesFileLineAndPath) {
+  EXPECT_EQ(FileError("dup_nested.yaml",
+                      "env:\n  spawn:\n    min_range_m: 5\n    max_range_m: 60\n"
+                      "    min_range_m: 8\nsystem: {episodes: 3}\n"),
+            "dup_nested.yaml:5: env.spawn.min_range_m: key given twice in one mapping (first at "
+            "line 3)");
+  EXPECT_EQ(FileError("dup_top.yaml", "system: {episodes: 3}\nenv: {}\nsystem: {}\n"),
+            "dup_top.yaml:3: system: key given twice in one mapping (first at line 1)");
+  EXPECT_EQ(FileError("dup_list.yaml",
+                      "curriculum:\n  ramps:\n    - {name: a, end_step: 1}\n"
+                      "    - {name: b, end_step: 2, name: c}\n"),
+            "dup_list.yaml:4: curriculum.ramps[1].name: key given twice in one mapping (first at "
+            "line 4)");
+  // The same key in two different mappings is no duplicate.
+  EXPECT_EQ(FileError("no_dup.yaml", "a: {x: 1}\nb: {x: 2}\n"), "");
 }
 
 }  // namespace

@@ -81,7 +81,7 @@ runtime::Scenario NonDefaultScenario() {
   y.dds = "cyclonedds";
   y.dds_override = {{"channel", "fastdds"}, {"agent_1", "fastdds"}};
   y.domain_id = 42;
-  y.policy = "policies/x.datri";
+  y.policy = "policies/x.policy";
   y.episodes = 7;
   y.episode_s = s.env.episode_s;  // the scenario sets env.episode_s from it
   y.time_scale = 2.5;
@@ -160,6 +160,24 @@ TEST(ScenarioConfig, ErrorsNameTheFullPath) {
   // system.episode_s replaces env.episode_s before the one validation: 10 s of 0.5 s steps.
   EXPECT_EQ(ScenarioError("env: {episode_s: 0.1, dt_s: 0.5}\nsystem: {episode_s: 10}"),
             "<no error>");
+}
+
+// --set on a scenario (every node and datri-launch): a key without its section is the key under
+// the one section that has that field; a field of both sections must say which.
+TEST(ScenarioFile, SetKeysWithOrWithoutTheirSectionGiveTheSameScenario) {
+  const std::string file = std::string(DATRI_SOURCE_DIR) + "/deploy/scenarios/smoke.yaml";
+  const runtime::Scenario full = runtime::LoadScenario(
+      file, {"system.episodes=4", "env.spawn.max_pointing_error_deg=40", "env.world=easy"});
+  const runtime::Scenario short_keys =
+      runtime::LoadScenario(file, {"episodes=4", "spawn.max_pointing_error_deg=40", "world=easy"});
+  EXPECT_EQ(ToYamlText(short_keys), ToYamlText(full));
+  EXPECT_EQ(full.system.episodes, 4);
+  EXPECT_EQ(full.env.spawn.max_pointing_error_deg, 40);
+  EXPECT_EQ(full.env.world, "easy");
+  EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(file, {"episode_s=5"}); }),
+            "episode_s: is a field of several sections; write system.episode_s or env.episode_s");
+  EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(file, {"episods=5"}); }),
+            "episods: unknown section or field (did you mean 'episodes'?)");
 }
 
 }  // namespace

@@ -55,6 +55,13 @@ if(DATRI_WITH_TORCH)
   add_test(NAME trainer_datri_train_tool
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/datri_train_tool_test.sh $<TARGET_FILE:datri-train>)
   set_tests_properties(trainer_datri_train_tool PROPERTIES LABELS unit TIMEOUT 120)
+  # --print-config: --set keys with or without their section (env., trainer., run.) give the same
+  # run file, and the printed file reads back unchanged.
+  add_test(NAME trainer_datri_train_set_keys_without_section
+           COMMAND sh -c "d=$(mktemp -d) && $0 --config $1 --print-config --set spawn.max_pointing_error_deg=40 --set rollout_length=64 --set envs=8 > $d/a.yaml && $0 --config $1 --print-config --set env.spawn.max_pointing_error_deg=40 --set trainer.rollout_length=64 --set run.envs=8 > $d/b.yaml && cmp $d/a.yaml $d/b.yaml && grep -q '^    max_pointing_error_deg: 40$' $d/a.yaml && grep -q '^  rollout_length: 64$' $d/a.yaml && grep -q '^  envs: 8$' $d/a.yaml && $0 --config $d/a.yaml --print-config > $d/c.yaml && cmp $d/a.yaml $d/c.yaml"
+                   $<TARGET_FILE:datri-train> ${PROJECT_SOURCE_DIR}/trainer/configs/noisy.yaml)
+  set_tests_properties(trainer_datri_train_set_keys_without_section PROPERTIES LABELS unit
+                       TIMEOUT 60)
   add_test(NAME trainer_train_all_tool
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_all_tool_test.sh
                    ${PROJECT_SOURCE_DIR}/trainer/tools/train_all.sh $<TARGET_FILE_DIR:datri-train>)

@@ -12,6 +12,7 @@
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_config.h"
+#include "agents/core/base/yaml_override.h"
 #include "agents/core/observation.h"
 #include "tests/unit/config_test_util.h"
 #include "tests/unit/env/config_samples.h"
@@ -179,6 +180,27 @@ TEST(TrainFile, CurveCsvHasOneColumnPerValue) {
   EXPECT_EQ(count(header), count(row));
   EXPECT_EQ(row.substr(0, 12), "2,128,8192,0");
   EXPECT_NE(header.find("level_observation_noise"), std::string::npos);
+}
+
+// --set on a run file (datri-train): the section (env, trainer, run) may be left out wherever
+// only one section has the field.
+TEST(TrainFile, SetKeysWithOrWithoutTheirSectionGiveTheSameRunFile) {
+  auto load = [](const std::vector<std::string>& sets) {
+    YAML::Node root = YAML::Load("trainer: {gamma: 0.95}");
+    ApplyYamlOverrides(root, sets, SectionsOf<TrainFile>());
+    return LoadTrainFile(root);
+  };
+  const TrainFile full =
+      load({"env.spawn.max_pointing_error_deg=40", "trainer.rollout_length=64", "run.envs=8"});
+  const TrainFile short_keys =
+      load({"spawn.max_pointing_error_deg=40", "rollout_length=64", "envs=8"});
+  EXPECT_EQ(short_keys, full);
+  EXPECT_EQ(full.env.spawn.max_pointing_error_deg, 40);
+  EXPECT_EQ(full.trainer.rollout_length, 64);
+  EXPECT_EQ(full.run.envs, 8);
+  EXPECT_EQ(full.trainer.gamma, 0.95);  // the file's other fields stay
+  EXPECT_EQ(testing::ErrorText([&] { load({"rollout_lenght=64"}); }),
+            "rollout_lenght: unknown section or field (did you mean 'rollout_length'?)");
 }
 
 }  // namespace
