@@ -50,9 +50,10 @@ if(DATRI_BUILD_TESTS)
   enable_testing()
 endif()
 
-# The version and commit every binary's --version prints (agents/core/base/cli.h), fixed when
-# CMake configures.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+# The version and commit every binary's --version prints and every report records
+# (agents/core/base/build_info.h), fixed when CMake configures; "-dirty" marks uncommitted changes.
+execute_process(COMMAND git describe --always --dirty --abbrev=12 --exclude=*
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE DATRI_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT DATRI_COMMIT)
   set(DATRI_COMMIT "unknown")

@@ -2,7 +2,7 @@
 # every core module builds on. It lives here because the agent's frame is where every model starts.
 add_library(datri_base INTERFACE)
 target_include_directories(datri_base INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(datri_base INTERFACE Eigen3::Eigen yaml-cpp)
+target_link_libraries(datri_base INTERFACE Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)
 
 # datri_agents_core: frames, agent state, configuration, body/gimbal/zoom dynamics, camera
 # model and the simulated detector.

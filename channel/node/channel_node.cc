@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agents/core/base/build_info.h"
 #include "agents/core/base/config_error.h"
 #include "idl/runtime/early_inputs.h"
 
@@ -251,6 +252,7 @@ void ChannelNode::WriteReport() const {
                           {"latency_p99_ms", Pct(l.latency_s, 99) * 1e3},
                           {"mean_aoi_ms", l.aoi_n ? l.aoi_sum / l.aoi_n * 1e3 : 0.0}});
   }
+  AddBuildInfo(j);
   std::filesystem::create_directories(sc_.system.output);
   std::ofstream(std::filesystem::path(sc_.system.output) / "channel.json") << j.dump(2) << "\n";
 }

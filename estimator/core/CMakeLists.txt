@@ -4,9 +4,11 @@ add_library(datri_estimator_core
   camera_observation.cc
   config.cc
   metrics.cc
+  metrics_json.cc
   triangulation.cc)
 datri_target_defaults(datri_estimator_core)
-target_link_libraries(datri_estimator_core PUBLIC datri_base Eigen3::Eigen yaml-cpp)
+target_link_libraries(datri_estimator_core PUBLIC datri_base Eigen3::Eigen yaml-cpp
+                                                  nlohmann_json::nlohmann_json)
 
 if(DATRI_BUILD_BENCHMARKS)
   add_executable(estimator_bench estimator_bench.cc)

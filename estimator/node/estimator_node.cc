@@ -7,11 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agents/core/base/build_info.h"
 #include "agents/core/base/config_error.h"
 #include "agents/core/observation.h"
 #include "agents/world/perception.h"
 #include "agents/world/scoring.h"
 #include "agents/world/step_rules.h"
+#include "estimator/core/metrics_json.h"
 #include "estimator/core/triangulation.h"
 
 namespace datri::estimator {
@@ -254,13 +256,6 @@ void EstimatorNode::FinishEpisode(std::uint32_t steps) {
   next_episode_id_ = episode_.episode_id + 1;
 }
 
-namespace {
-nlohmann::json ToJson(const MetricSummary& s) {
-  return {{"mean", s.mean}, {"std", s.std}, {"n_total", s.n_total}, {"n_kept", s.n_kept},
-          {"p_lo", s.p_lo}, {"p_hi", s.p_hi}};
-}
-}  // namespace
-
 void EstimatorNode::WriteMetrics() const {
   nlohmann::json j;
   j["episodes"] = nlohmann::json::array();
@@ -274,14 +269,8 @@ void EstimatorNode::WriteMetrics() const {
                              {"collision_events", m.collision_events},
                              {"collisions_pct", m.collisions_pct}, {"track_loss", m.track_loss}});
   }
-  const AggregateMetrics a = agg_.Summarize();
-  j["aggregate"] = {{"episodes", a.episodes},
-                    {"rmse_m", ToJson(a.rmse_m)},
-                    {"tri_valid_pct", ToJson(a.tri_valid_pct)},
-                    {"visibility_pct", ToJson(a.visibility_pct)},
-                    {"convergence_steps", ToJson(a.convergence_steps)},
-                    {"collisions_pct", ToJson(a.collisions_pct)},
-                    {"track_loss", ToJson(a.track_loss)}};
+  j["aggregate"] = AggregateJson(agg_.Summarize(kSummaryLoPct, kSummaryHiPct));
+  AddBuildInfo(j);
   j["rejected_inputs"] = rejected_;
   j["env"] = world::SummarizeEnvConfig(sc_.env);
   std::filesystem::create_directories(sc_.system.output);

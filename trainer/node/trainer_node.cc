@@ -11,7 +11,9 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include "agents/core/base/build_info.h"
 #include "agents/core/base/config_error.h"
+#include "agents/core/base/yaml_override.h"
 #include "agents/core/observation.h"
 #include "agents/core/policy_file.h"
 #include "agents/world/global_state.h"
@@ -49,9 +51,9 @@ TrainerNode::TrainerNode(const runtime::Scenario& scenario, const TrainerNodeOpt
   const std::string config_path = !opt_.config.empty() ? opt_.config : sc_.TrainerConfigPath();
   if (!config_path.empty()) {
     if (!fs::exists(config_path))
-      throw ConfigError(opt_.config.empty() ? "system.trainer_config" : "--config",
+      throw ConfigError(opt_.config.empty() ? "system.trainer_config" : "--trainer-config",
                         "no such file: " + config_path);
-    const YAML::Node root = YAML::LoadFile(config_path);
+    const YAML::Node root = ReadYamlFile(config_path);
     cfg = root["trainer"] ? LoadTrainConfig(root["trainer"]) : LoadTrainConfig(root);
     spdlog::info("trainer config from {}", config_path);
   }
@@ -60,7 +62,7 @@ TrainerNode::TrainerNode(const runtime::Scenario& scenario, const TrainerNodeOpt
   if (!init.empty()) {
     file = agents::ReadPolicyFile(init);
     if (file.obs_dim != obs_dim_)
-      throw ConfigError(opt_.init.empty() ? "system.policy" : "--init",
+      throw ConfigError(opt_.init.empty() ? "system.policy" : "--init-policy",
                         "policy observation size " + std::to_string(file.obs_dim) +
                             " does not match the scenario's " + std::to_string(obs_dim_));
     cfg = ConfigForPolicy(cfg, file);
@@ -186,7 +188,7 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
   Publish(pub);
   fs::create_directories(opt_.output);
   trainer_->SaveCheckpoint((fs::path(opt_.output) / "checkpoint.pt").string());
-  trainer_->ExportPolicy((fs::path(opt_.output) / "policy.dpol").string());
+  trainer_->ExportPolicy((fs::path(opt_.output) / "latest.policy").string());
   nlohmann::json j = {{"update", st.update},
                       {"version", trainer_->num_updates()},
                       {"sequences", ready_.size()},
@@ -206,6 +208,7 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
                       {"dropped_stale", dropped_stale_},
                       {"dropped_gap", dropped_gap_},
                       {"seconds", st.seconds}};
+  AddBuildInfo(j);
   std::ofstream(fs::path(opt_.output) / "progress.jsonl", std::ios::app) << j.dump() << "\n";
   spdlog::info("update {} -> version {}: {} sequences, {} steps (behaviour versions {}), reward "
                "{:.3f}, pl {:.4f} vl {:.4f} kl {:.5f}, max |dlogp| {:.2g}, {:.2f} s; rejected {}",

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "agents/core/base/build_info.h"
 #include "agents/core/base/yaml_config.h"
 #include "agents/core/base/yaml_override.h"
 #include "agents/world/env_config.h"
@@ -86,12 +87,14 @@ int WriteComparison(const Args& a) {
     } catch (const std::exception& e) {
       throw std::runtime_error(file + ": not a datri-eval --json file: " + e.what());
     }
-    for (const char* k : {"method", "N", "rmse_m", "tri_valid_pct", "visibility_pct",
+    // Rows written before the one summary schema name the episode count "N".
+    if (!j.contains("episodes") && j.contains("N")) j["episodes"] = j["N"];
+    for (const char* k : {"method", "episodes", "rmse_m", "tri_valid_pct", "visibility_pct",
                           "convergence_steps", "collisions_pct", "track_loss"})
       if (!j.contains(k)) throw std::runtime_error(file + ": missing field '" + k + "'");
     const std::string method = j["method"].get<std::string>();
     auto mean = [&](const char* k) { return j[k]["mean"].get<double>(); };
-    md += "| " + method + " | " + std::to_string(j["N"].get<int>()) + " | " +
+    md += "| " + method + " | " + std::to_string(j["episodes"].get<int>()) + " | " +
           RmseCell(mean("rmse_m"), j["rmse_m"]["std"].get<double>(),
                    j["rmse_m"].value("n", 1)) +
           " | " + F("%.1f", mean("tri_valid_pct")) + " | " + F("%.1f", mean("visibility_pct")) +
@@ -178,18 +181,22 @@ void WriteSweep(const datri::world::EnvConfig& base, const Args& a, bool tty) {
   std::printf("wrote %s\n", a.sweep_csv.c_str());
 }
 
-// The env config: a datri::world::EnvConfig file, or a datri-train run file (its env: section), with the
-// --set overrides applied to it. Their keys name datri::world::EnvConfig fields, with or without the "env."
-// of a run file, so the same --set serves datri-train and datri-eval.
+// The env config: a datri::world::EnvConfig file, or a datri-train run file or a scenario (its
+// env: section), with the --set overrides applied to it. Their keys name EnvConfig fields, with
+// or without the "env." of a run file, so the same --set serves datri-train and datri-eval.
 datri::world::EnvConfig LoadEvalEnv(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root = file.empty() ? YAML::Node() : datri::ReadYamlFile(file);
   const bool run_file =
       root.IsMap() && root["env"] &&
       (root["trainer"] || root["run"] || root["system"] || root.size() == 1);
   YAML::Node env = run_file ? root["env"] : root;
+  // --set keys are qualified as in every tool (QualifyAssignment) with env as the only section,
+  // then applied inside it.
+  const datri::ConfigSections sections = {{"env", datri::FieldNames<datri::world::EnvConfig>()}};
   for (const std::string& o : overrides) {
     datri::YamlAssignment s = datri::ParseYamlAssignment(o);
-    if (s.keys.size() > 1 && s.keys.front() == "env") s.keys.erase(s.keys.begin());
+    datri::QualifyAssignment(s, sections);
+    s.keys.erase(s.keys.begin());
     datri::ApplyYamlAssignment(env, s);
   }
   return datri::world::LoadEnvConfig(env, run_file ? "env" : "");
@@ -201,21 +208,24 @@ int main(int argc, char** argv) {
   CLI::App app{"datri-eval: evaluate a policy on the vectorized environment at full difficulty "
                "and print the paper's Table II columns"};
   Args a;
-  app.add_option("--config", a.config, "environment YAML (datri::world::EnvConfig, or a datri-train run file or a "
+  app.add_option("-c,--config", a.config, "environment YAML (datri::world::EnvConfig, or a datri-train run file or a "
                              "datri-launch scenario whose env: section is used; default: built-in "
                              "defaults)")
       ->check(CLI::ExistingFile);
   app.add_option("--set", a.overrides,
-                 "override one env field, KEY=VALUE with a dotted key (an optional leading env. "
-                 "is dropped), e.g. --set spawn.max_pointing_error_deg=90; repeatable, the value "
-                 "is YAML");
-  app.add_option("--policy", a.policy, "'scripted' or a policy file")->capture_default_str();
+                 "override one env field, KEY=VALUE with a dotted key, with or without the "
+                 "leading env. (spawn.max_pointing_error_deg=90 is env.spawn.max_pointing_error_deg=90); "
+                 "repeatable, the value is YAML");
+  app.add_option("--policy", a.policy, "'scripted' or a policy file")
+      ->check(CLI::IsMember({"scripted"}) | CLI::ExistingFile)
+      ->capture_default_str();
   app.add_option("--name", a.name, "method name in the table (default: the policy)");
-  app.add_option("--episodes,-e", a.episodes, "episodes to evaluate")
+  app.add_option("-e,--episodes", a.episodes, "episodes to evaluate")
       ->check(CLI::Range(1, 10'000'000))->capture_default_str();
   app.add_option("--envs", a.envs, "parallel worlds")->check(CLI::Range(1, 65536))
       ->capture_default_str();
-  app.add_option("--threads", a.threads, "threads (0: all cores)")->capture_default_str();
+  app.add_option("--threads", a.threads, "threads (0: all cores)")->check(CLI::Range(0, 256))
+      ->capture_default_str();
   app.add_option("--seed", a.seed, "seed")->capture_default_str();
   app.add_option("--level", a.level, "pinned curriculum level")->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
@@ -231,7 +241,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--timeseries", a.timeseries_csv,
                  "write per-timestep means over episodes (RMSE, sqrt tr Σ, visibility) as CSV");
-  app.add_flag("--quiet,-q", a.quiet, "no progress output");
+  app.add_flag("-q,--quiet", a.quiet, "no progress output");
   app.add_option("--table", a.table,
                  "combine rows written by --json into one comparison table (Markdown to stdout "
                  "and --markdown, JSON to --json), with the paper's Table II figures beside rows "
@@ -293,6 +303,7 @@ int main(int argc, char** argv) {
     nlohmann::json j = RowJson(row);
     j["config"] = datri::world::SummarizeEnvConfig(cfg);
     j["seed"] = a.seed;
+    datri::AddBuildInfo(j);
     std::map<std::string, int> reasons;
     for (auto r : res.end_reasons) ++reasons[ToString(r)];
     j["end_reasons"] = reasons;

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <numeric>
 
+#include "estimator/core/metrics_json.h"
+
 namespace datri::trainer {
 
 TableRow MakeRow(const std::string& method, const EvalResult& r) {
@@ -23,10 +25,6 @@ std::string Fmt(const char* f, double a) {
 }
 std::string MeanStd(const estimator::MetricSummary& s, const char* f) {
   return Fmt(f, s.mean) + " ± " + Fmt(f, s.std);
-}
-nlohmann::json SummaryJson(const estimator::MetricSummary& s) {
-  return {{"mean", s.mean}, {"std", s.std}, {"n", s.n_total}, {"n_kept", s.n_kept},
-          {"p5", s.p_lo},   {"p95", s.p_hi}};
 }
 }  // namespace
 
@@ -51,17 +49,11 @@ std::string MarkdownTable(const std::vector<TableRow>& rows) {
 }
 
 nlohmann::json RowJson(const TableRow& r) {
-  const auto& m = r.metrics;
-  return {{"method", r.method},
-          {"N", r.n},
-          {"rmse_m", SummaryJson(m.rmse_m)},
-          {"tri_valid_pct", SummaryJson(m.tri_valid_pct)},
-          {"visibility_pct", SummaryJson(m.visibility_pct)},
-          {"convergence_steps", SummaryJson(m.convergence_steps)},
-          {"collisions_pct", SummaryJson(m.collisions_pct)},
-          {"track_loss", SummaryJson(m.track_loss)},
-          {"mean_sqrt_trace_m", r.mean_sqrt_trace_m},
-          {"tri_valid_ceiling_pct", SummaryJson(r.valid_ceiling_pct)}};
+  nlohmann::json j = estimator::AggregateJson(r.metrics);
+  j["method"] = r.method;
+  j["mean_sqrt_trace_m"] = r.mean_sqrt_trace_m;
+  j["tri_valid_ceiling_pct"] = estimator::SummaryJson(r.valid_ceiling_pct);
+  return j;
 }
 
 }  // namespace datri::trainer

@@ -13,15 +13,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "datri_version.h"
+#include "agents/core/base/build_info.h"
 
 namespace datri {
 
 inline constexpr int kUsageErrorExit = 2;
 
 inline std::string VersionText(const std::string& name) {
-  return (name.empty() ? std::string("datri") : name) + " " + DATRI_VERSION + " (commit " +
-         DATRI_COMMIT + ")";
+  return (name.empty() ? std::string("datri") : name) + " " + kDatriVersion + " (commit " +
+         kGitCommit + ")";
 }
 
 // The log levels every binary's --log-level accepts.

@@ -12,7 +12,8 @@ datri_target_defaults(env_eval_tool_test)
 target_compile_definitions(env_eval_tool_test PRIVATE DATRI_EVAL_BIN="$<TARGET_FILE:datri-eval>"
                            DATRI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(env_eval_tool_test datri-eval)
-target_link_libraries(env_eval_tool_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(env_eval_tool_test PRIVATE datri_estimator_core GTest::gtest_main
+                                                 nlohmann_json::nlohmann_json)
 gtest_discover_tests(env_eval_tool_test PROPERTIES LABELS unit)
 
 # The world's configuration and the scenario file (agents/world, idl/runtime).

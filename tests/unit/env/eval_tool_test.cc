@@ -12,6 +12,9 @@
 #include <vector>
 #include <sys/wait.h>
 
+#include "estimator/core/metrics.h"
+#include "estimator/core/metrics_json.h"
+
 namespace {
 
 struct Result {
@@ -64,6 +67,20 @@ TEST(DatriEval, PrintConfigIsCompleteAndReadsBack) {
   const Result b = RunEval("--print-config --config " + file);
   ASSERT_EQ(b.code, 0) << b.out;
   EXPECT_EQ(b.out, a.out);
+  // The same --set with the leading env. of a run file: the same configuration.
+  const Result c = RunEval("--print-config --set env.spawn.max_pointing_error_deg=45");
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_EQ(c.out, a.out);
+}
+
+// A --set key that is no field of the env suggests the closest one.
+TEST(DatriEval, UnknownSetKeySuggestsTheClosestField) {
+  const Result r = RunEval("--print-config --set spwn.max_pointing_error_deg=45");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("spwn.max_pointing_error_deg: unknown section or field (did you mean "
+                       "'spawn'?)"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(DatriEval, WritesTheTableRow) {
@@ -73,9 +90,38 @@ TEST(DatriEval, WritesTheTableRow) {
   EXPECT_NE(r.out.find("| scripted | 6 |"), std::string::npos) << r.out;
   std::ifstream f(json);
   const auto j = nlohmann::json::parse(f);
-  EXPECT_EQ(j["N"], 6);
+  EXPECT_EQ(j["episodes"], 6);
   EXPECT_GE(j["tri_valid_pct"]["mean"].get<double>(), 0.0);
   EXPECT_LE(j["tri_valid_pct"]["mean"].get<double>(), 100.0);
+  EXPECT_EQ(j["datri_version"], DATRI_VERSION);
+  EXPECT_EQ(j["git_commit"], DATRI_COMMIT);
+}
+
+// datri-eval's row and the estimator's metrics.json (estimator::AggregateJson, also embedded in
+// datri-launch's report.json) name every statistic alike: each key of the estimator's aggregate,
+// and each key of each of its summaries, is in the row with a value of the same type.
+TEST(DatriEval, RowUsesTheEstimatorsSummarySchema) {
+  const std::string json = TempPath("datri_eval_schema.json");
+  const Result r = RunEval("--episodes 3 --envs 3 --threads 1 -q --json " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream f(json);
+  const auto row = nlohmann::json::parse(f);
+  datri::estimator::MetricsAggregator agg;
+  datri::estimator::EpisodeAccumulator acc;
+  acc.Add(true, true, 1.0, 0);
+  agg.Add(acc.EndEpisode());
+  const nlohmann::json estimator = datri::estimator::AggregateJson(agg.Summarize());
+  for (const auto& [key, value] : estimator.items()) {
+    ASSERT_TRUE(row.contains(key)) << key;
+    EXPECT_EQ(row[key].type(), value.type()) << key;
+    if (!value.is_object()) continue;
+    for (const auto& [stat, v] : value.items()) {
+      ASSERT_TRUE(row[key].contains(stat)) << key << "." << stat;
+      EXPECT_EQ(row[key][stat].is_number(), v.is_number()) << key << "." << stat;
+    }
+    EXPECT_EQ(row[key].size(), value.size()) << key;
+  }
+  EXPECT_EQ(row["episodes"], 3);
 }
 
 TEST(DatriEval, SweepWritesOneRowPerPoint) {

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "estimator/core/metrics.h"
+#include "estimator/core/metrics_json.h"
 
 namespace datri::estimator {
 namespace {
@@ -126,6 +129,36 @@ TEST(EstimatorMetricsTest, TimestepProfile) {
   EXPECT_DOUBLE_EQ(prof.VisibilityPctAt(2), 0.0);
   EXPECT_EQ(prof.EpisodesAt(2), 1);
   EXPECT_DOUBLE_EQ(prof.RmseAt(2), 0.0);
+}
+
+// The one summary schema (metrics_json.h): a list 1..19, 100 has the bounds and counts worked
+// out by hand above (p5 = 1.95, p95 = 23.05, 18 of 20 inside), under the keys p5, p95, n, n_kept.
+TEST(EstimatorMetricsTest, SummaryJsonNamesTheStatisticsOnce) {
+  std::vector<double> v;
+  for (int i = 1; i <= 19; ++i) v.push_back(i);
+  v.push_back(100);
+  const nlohmann::json j = SummaryJson(ClippedSummary(v, kSummaryLoPct, kSummaryHiPct));
+  std::set<std::string> keys;
+  for (const auto& [k, value] : j.items()) keys.insert(k);
+  EXPECT_EQ(keys, (std::set<std::string>{"mean", "std", "n", "n_kept", "p5", "p95"}));
+  EXPECT_EQ(j["n"], 20);
+  EXPECT_EQ(j["n_kept"], 18);
+  EXPECT_NEAR(j["p5"].get<double>(), 1.95, 1e-12);
+  EXPECT_NEAR(j["p95"].get<double>(), 23.05, 1e-12);
+  EXPECT_NEAR(j["mean"].get<double>(), 10.7, 1e-12);
+
+  MetricsAggregator agg;
+  EpisodeAccumulator acc;
+  acc.Add(true, true, 3.0, 0);
+  agg.Add(acc.EndEpisode());
+  const nlohmann::json a = AggregateJson(agg.Summarize());
+  std::set<std::string> metrics;
+  for (const auto& [k, value] : a.items()) metrics.insert(k);
+  EXPECT_EQ(metrics, (std::set<std::string>{"episodes", "rmse_m", "tri_valid_pct", "visibility_pct",
+                                            "convergence_steps", "collisions_pct", "track_loss"}));
+  EXPECT_EQ(a["episodes"], 1);
+  EXPECT_DOUBLE_EQ(a["rmse_m"]["mean"].get<double>(), 3.0);
+  EXPECT_EQ(a["rmse_m"]["n"], 1);
 }
 
 }  // namespace
