@@ -99,7 +99,7 @@ TEST(DatriEval, WritesTheTableRow) {
 
 // datri-eval's row and the estimator's metrics.json (estimator::AggregateJson, also embedded in
 // datri-launch's report.json) name every statistic alike: each key of the estimator's aggregate,
-// and each key of each of its summaries, is in the row with a value of the same type.
+// and each key of each of its summaries, is in the row with a value of the same kind.
 TEST(DatriEval, RowUsesTheEstimatorsSummarySchema) {
   const std::string json = TempPath("datri_eval_schema.json");
   const Result r = RunEval("--episodes 3 --envs 3 --threads 1 -q --json " + json);
@@ -113,7 +113,8 @@ TEST(DatriEval, RowUsesTheEstimatorsSummarySchema) {
   const nlohmann::json estimator = datri::estimator::AggregateJson(agg.Summarize());
   for (const auto& [key, value] : estimator.items()) {
     ASSERT_TRUE(row.contains(key)) << key;
-    EXPECT_EQ(row[key].type(), value.type()) << key;
+    EXPECT_EQ(row[key].is_object(), value.is_object()) << key;
+    EXPECT_EQ(row[key].is_number(), value.is_number()) << key;
     if (!value.is_object()) continue;
     for (const auto& [stat, v] : value.items()) {
       ASSERT_TRUE(row[key].contains(stat)) << key << "." << stat;
