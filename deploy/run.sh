@@ -13,7 +13,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/deploy/build.sh"
 build=${DATRI_BUILD_DIR:-$root/build}
 out=${DATRI_OUT:-$root/datri-out/default}
-"$build/deploy/launcher/datri-launch" "$root/deploy/scenarios/default.yaml" \
+"$build/deploy/launcher/datri-launch" --config "$root/deploy/scenarios/default.yaml" \
   --set "system.output=$out" "$@"
 echo
 cat "$out/report/report.md"

@@ -13,6 +13,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "agents/core/base/build_info.h"
 #include "agents/core/base/config_error.h"
 #include "agents/core/base/yaml_config.h"
 #include "agents/node/agent_node.h"
@@ -112,7 +113,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
       c.body = std::move(body);
     } else {
       c.dds = sc.DdsFor(name);
-      c.argv = {FindBinary(bin, o, self_path), "--scenario", o.scenario, "--log-level", o.log_level};
+      c.argv = {FindBinary(bin, o, self_path), "--config", o.scenario, "--log-level", o.log_level};
       for (const auto& s : overrides) {
         c.argv.push_back("--set");
         c.argv.push_back(s);

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include "agents/core/base/build_info.h"
 #include "agents/core/base/yaml_config.h"
 #include "deploy/plot/report_figures.h"
 
@@ -113,6 +114,7 @@ bool WriteReport(const RunRecord& run) {
   const std::vector<plot::ReportFigure> figures = MakeFigures(run);
   nlohmann::json j;
   j["scenario"] = run.options.scenario;
+  AddBuildInfo(j);
   j["env"] = world::SummarizeEnvConfig(sc.env);
   j["metrics"] = ReadJson(run.output / "metrics.json");
   j["channel"] = ReadJson(run.output / "channel.json");
@@ -124,9 +126,9 @@ bool WriteReport(const RunRecord& run) {
   for (const auto& f : figures) j["figures"].push_back(f.path);
   std::ofstream(run.report / "report.json") << j.dump(2) << "\n";
   // The scenario as run, every field with the overrides applied: a complete scenario file.
-  std::ofstream(run.report / "scenario.yaml") << ToYamlText(sc);
+  std::ofstream(run.report / "scenario.yaml") << "# " << BuildInfoText() << "\n" << ToYamlText(sc);
   std::ofstream md(run.report / "report.md");
-  md << "# datri run: " << run.options.scenario << "\n\n"
+  md << "# datri run: " << run.options.scenario << "\n\n" << BuildInfoText() << "\n\n"
      << world::SummarizeEnvConfig(sc.env) << "\n\n";
   WriteMetricsTable(md, run, j["metrics"]);
   WriteChannelTable(md, j["channel"]);

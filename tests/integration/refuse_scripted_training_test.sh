@@ -16,18 +16,18 @@ trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; cat "$dir/log"; exit 1; }
 expected="system.policy: scripted cannot be trained online (system.online_training is true)"
 
-"$launcher" "$scenario" --set system.online_training=true --set system.policy=scripted \
+"$launcher" --config "$scenario" --set system.online_training=true --set system.policy=scripted \
   --set "system.output=$dir/out" > "$dir/log" 2>&1
 rc=$?
 [[ $rc -eq 1 ]] || fail "datri-launch exit $rc, expected 1"
 grep -qF "$expected" "$dir/log" || fail "message does not name system.policy"
 [[ ! -e $dir/out ]] || fail "the run started (output folder written)"
 # The same file as shipped (a policy file) is a valid scenario.
-"$launcher" "$scenario" --set system.online_training=true --print-config > "$dir/log" 2>&1 ||
+"$launcher" --config "$scenario" --set system.online_training=true --print-config > "$dir/log" 2>&1 ||
   fail "the scenario with its own policy is refused"
 
 if [[ -n $trainer ]]; then
-  "$trainer" --scenario "$scenario" --set system.online_training=false \
+  "$trainer" --config "$scenario" --set system.online_training=false \
     --set system.policy=scripted --log-level warn > "$dir/log" 2>&1
   rc=$?
   [[ $rc -eq 1 ]] || fail "datri-trainer exit $rc, expected 1"

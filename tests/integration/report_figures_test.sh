@@ -21,7 +21,7 @@ png_size() {
   echo "$(( 0x$(od -An -tx1 -j16 -N4 "$1" | tr -d ' \n') ))x$(( 0x$(od -An -tx1 -j20 -N4 "$1" | tr -d ' \n') ))"
 }
 
-"$launcher" "$scenario" --dds inproc --set "system.output=$out/a" >"$out/a.log" 2>&1 ||
+"$launcher" --config "$scenario" --dds inproc --set "system.output=$out/a" >"$out/a.log" 2>&1 ||
   { tail -20 "$out/a.log"; fail "datri-launch exited $?"; }
 report=$out/a/report
 [[ -s $report/trace.csv ]] || fail "no trace.csv in the report folder"
@@ -33,7 +33,7 @@ for f in timeseries trajectories; do
 done
 grep -qF '"figures/timeseries.png"' "$report/report.json" || fail "report.json lists no figures"
 
-DATRI_GNUPLOT=/nonexistent/gnuplot "$launcher" "$scenario" --dds inproc \
+DATRI_GNUPLOT=/nonexistent/gnuplot "$launcher" --config "$scenario" --dds inproc \
   --set "system.output=$out/b" >"$out/b.log" 2>&1 || { tail -20 "$out/b.log"; fail "without gnuplot the run failed"; }
 grep -q "datri-plot needs gnuplot (apt-get install gnuplot-nox)" "$out/b.log" ||
   fail "no warning that gnuplot is missing"

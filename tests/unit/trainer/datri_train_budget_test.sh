@@ -23,7 +23,7 @@ YAML
 
 for args in "" "--config $dir/run.yaml" "--config $dir/run.yaml --steps 0 --wall 0"; do
   # shellcheck disable=SC2086
-  "$train" $args --out "$dir/none" --no-tty > "$dir/none.log" 2>&1
+  "$train" $args --out "$dir/none" --quiet > "$dir/none.log" 2>&1
   rc=$?
   [[ $rc -eq 2 ]] || { cat "$dir/none.log"; fail "no budget ($args): exit $rc, expected 2"; }
   grep -q "error: no budget: give --steps N .* --wall SECONDS.*--forever" "$dir/none.log" ||
@@ -31,16 +31,16 @@ for args in "" "--config $dir/run.yaml" "--config $dir/run.yaml --steps 0 --wall
   [[ ! -e $dir/none ]] || fail "no budget ($args): the run folder was written"
 done
 
-"$train" --config "$dir/run.yaml" --set run.steps=16 --out "$dir/file" --no-tty > "$dir/file.log" 2>&1 ||
+"$train" --config "$dir/run.yaml" --set run.steps=16 --out "$dir/file" --quiet > "$dir/file.log" 2>&1 ||
   { cat "$dir/file.log"; fail "run.steps in the run file not taken as the budget"; }
-[[ -s $dir/file/policy.datri ]] || fail "budgeted run wrote no policy"
+[[ -s $dir/file/final.policy ]] || fail "budgeted run wrote no policy"
 
 "$train" --config "$dir/run.yaml" --forever --steps 16 --out "$dir/both" > "$dir/both.log" 2>&1
 rc=$?
 [[ $rc -eq 2 ]] && grep -q "excludes" "$dir/both.log" ||
   { cat "$dir/both.log"; fail "--forever with --steps: exit $rc, expected 2 naming the conflict"; }
 
-"$train" --config "$dir/run.yaml" --forever --out "$dir/forever" --no-tty > "$dir/forever.log" 2>&1 &
+"$train" --config "$dir/run.yaml" --forever --out "$dir/forever" --quiet > "$dir/forever.log" 2>&1 &
 pid=$!
 for _ in $(seq 600); do
   [[ $(wc -l 2>/dev/null < "$dir/forever/curves.csv" || echo 0) -ge 3 ]] && break
@@ -52,6 +52,6 @@ rc=$?
 [[ $rc -eq 0 ]] || { cat "$dir/forever.log"; fail "--forever after SIGINT: exit $rc"; }
 grep -q "until Ctrl-C" "$dir/forever.log" || fail "--forever does not say how to stop"
 grep -q "stopped (interrupted)" "$dir/forever.log" || { cat "$dir/forever.log"; fail "not stopped by SIGINT"; }
-[[ -s $dir/forever/checkpoint.pt && -s $dir/forever/policy.datri ]] ||
-  fail "SIGINT did not save checkpoint.pt and policy.datri"
+[[ -s $dir/forever/checkpoint.pt && -s $dir/forever/final.policy ]] ||
+  fail "SIGINT did not save checkpoint.pt and final.policy"
 echo "PASS"
