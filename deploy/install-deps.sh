@@ -15,7 +15,7 @@ for arg in "$@"; do
   case $arg in
     --no-torch) torch=OFF ;;
     --no-tests) tests=OFF ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,9{s/^# \{0,1\}//;p}' "$0"; exit 0 ;;
     *) echo "install-deps: unknown argument '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done

@@ -8,7 +8,7 @@ e2e=0
 for arg in "$@"; do
   case "$arg" in
     --e2e) e2e=1 ;;
-    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,4{s/^# \{0,1\}//;p}' "$0"; exit 0 ;;
     *) echo "test.sh: unknown argument '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done

@@ -5,8 +5,8 @@
 #   peer (with @PEER@ replaced). Without -o the result goes to stdout. Fails if a template variable
 #   the template uses was not given.
 set -euo pipefail
-case "${1:-}" in -h | --help) sed -n '2,6p' "$0"; exit 0 ;; esac
-usage() { sed -n '2,6p' "$0" >&2; exit 2; }
+case "${1:-}" in -h | --help) sed -n '2,6{s/^# \{0,1\}//;p}' "$0"; exit 0 ;; esac
+usage() { sed -n '2,6{s/^# \{0,1\}//;p}' "$0" >&2; exit 2; }
 [[ $# -ge 1 ]] || usage
 template=$1; shift
 address="" peers="" server="" out=""
