@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "agents/core/base/byte_order.h"
 #include "agents/core/base/crc32.h"
 
 namespace datri::agents {
@@ -15,24 +16,8 @@ namespace {
 
 using nlohmann::json;
 
-std::uint32_t ReadU32(const char* p) {
-  std::uint32_t v = 0;
-  for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(p[i]);
-  return v;
-}
-
-void AppendU32(std::string& out, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
-}
-
 [[noreturn]] void Fail(std::string_view source, const std::string& what) {
   throw std::runtime_error("policy file " + std::string(source) + ": " + what);
-}
-
-std::string Hex(std::uint32_t v) {
-  char buf[11];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
 }
 
 // The bytes before the CRC-32 trailer, after checking it.
@@ -41,10 +26,10 @@ std::string_view CheckedBody(std::string_view bytes, std::string_view source) {
     Fail(source, "truncated: " + std::to_string(bytes.size()) +
                      " bytes, shorter than the preamble and the checksum");
   const std::string_view body = bytes.substr(0, bytes.size() - 4);
-  const std::uint32_t stored = ReadU32(bytes.data() + body.size());
+  const std::uint32_t stored = ReadU32Le(bytes.data() + body.size());
   const std::uint32_t computed = Crc32(body);
   if (stored != computed)
-    Fail(source, "checksum mismatch (stored " + Hex(stored) + ", computed " + Hex(computed) +
+    Fail(source, "checksum mismatch (stored " + Hex32(stored) + ", computed " + Hex32(computed) +
                      "): the file is corrupted or truncated");
   return body;
 }
@@ -79,13 +64,13 @@ PolicyFile ParsePolicyFile(std::string_view bytes, std::string_view source) {
                                           " bytes, shorter than the 16-byte preamble");
   if (std::memcmp(bytes.data(), kPolicyMagic, 8) != 0)
     Fail(source, "bad magic (not a datri policy file; expected \"DATRIPOL\")");
-  const std::uint32_t version = ReadU32(bytes.data() + 8);
+  const std::uint32_t version = ReadU32Le(bytes.data() + 8);
   if (version != kPolicyFormatVersion && version != kPolicyFormatWithoutChecksum)
     Fail(source, "unsupported format version " + std::to_string(version) + " (this reader reads " +
                      std::to_string(kPolicyFormatWithoutChecksum) + " and " +
                      std::to_string(kPolicyFormatVersion) + ")");
   if (version == kPolicyFormatVersion) bytes = CheckedBody(bytes, source);
-  const std::uint32_t header_len = ReadU32(bytes.data() + 12);
+  const std::uint32_t header_len = ReadU32Le(bytes.data() + 12);
   if (16ull + header_len > bytes.size())
     Fail(source, "truncated: header of " + std::to_string(header_len) + " bytes runs past the end");
   json h;
@@ -183,12 +168,12 @@ std::string SerializePolicyFile(const PolicyFile& f) {
   }
   const std::string header = h.dump();
   std::string out(kPolicyMagic, 8);
-  AppendU32(out, kPolicyFormatVersion);
-  AppendU32(out, static_cast<std::uint32_t>(header.size()));
+  AppendU32Le(out, kPolicyFormatVersion);
+  AppendU32Le(out, static_cast<std::uint32_t>(header.size()));
   out += header;
   for (const auto& t : f.tensors)
     out.append(reinterpret_cast<const char*>(t.data.data()), t.data.size() * sizeof(float));
-  AppendU32(out, Crc32(out));
+  AppendU32Le(out, Crc32(out));
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "agents/core/base/byte_order.h"
 #include "agents/core/base/crc32.h"
 #include "agents/core/base/rng.h"
 
@@ -25,26 +26,10 @@ constexpr char kSealMagic[8] = {'D', 'A', 'T', 'R', 'I', 'C', 'K', 'P'};
 constexpr std::uint32_t kSealVersion = 1;
 constexpr std::size_t kSealHeader = 16;
 
-std::uint32_t ReadU32(const char* p) {
-  std::uint32_t v = 0;
-  for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(p[i]);
-  return v;
-}
-
-void AppendU32(std::string& out, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
-}
-
-std::string Hex(std::uint32_t v) {
-  char buf[11];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
-}
-
 std::string Seal(const std::string& archive) {
   std::string out(kSealMagic, sizeof kSealMagic);
-  AppendU32(out, kSealVersion);
-  AppendU32(out, Crc32(archive));
+  AppendU32Le(out, kSealVersion);
+  AppendU32Le(out, Crc32(archive));
   return out + archive;
 }
 
@@ -61,12 +46,12 @@ std::string UnsealedArchive(const std::string& path) {
   if (bytes.size() >= 4 && bytes.compare(0, 4, "PK\x03\x04") == 0) return bytes;  // no container
   if (bytes.size() < kSealHeader || bytes.compare(0, 8, kSealMagic, 8) != 0)
     fail("not a datri checkpoint (no DATRICKP magic, and not a torch archive)");
-  if (ReadU32(bytes.data() + 8) != kSealVersion)
-    fail("unsupported container version " + std::to_string(ReadU32(bytes.data() + 8)));
-  const std::uint32_t stored = ReadU32(bytes.data() + 12);
+  if (ReadU32Le(bytes.data() + 8) != kSealVersion)
+    fail("unsupported container version " + std::to_string(ReadU32Le(bytes.data() + 8)));
+  const std::uint32_t stored = ReadU32Le(bytes.data() + 12);
   const std::uint32_t computed = Crc32(std::string_view(bytes).substr(kSealHeader));
   if (stored != computed)
-    fail("checksum mismatch (stored " + Hex(stored) + ", computed " + Hex(computed) +
+    fail("checksum mismatch (stored " + Hex32(stored) + ", computed " + Hex32(computed) +
          "): the file is corrupted or truncated");
   return bytes.substr(kSealHeader);
 }
