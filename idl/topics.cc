@@ -29,6 +29,7 @@ constexpr std::array kTopics{
     Topic(kTopicDetection, MessageType::kDetection, StateQos(4, kMaxAgents)),
     Topic(kTopicTargetState, MessageType::kTargetState, StateQos(4, 1)),
     Topic(kTopicTargetEstimate, MessageType::kTargetEstimate, StateQos(4, 1)),
+    Topic(kTopicTargetTrack, MessageType::kTargetTrack, StateQos(4, 1)),
     Topic(kTopicLinkAgentState, MessageType::kLinkAgentState, StateQos(4, 512)),
     Topic(kTopicLinkDetection, MessageType::kLinkDetection, StateQos(4, 512)),
     Topic(kTopicLinkCleanAgentState, MessageType::kLinkAgentState, StateQos(4, 512)),

@@ -14,6 +14,7 @@ inline constexpr std::string_view kTopicAgentState = "datri/agent_state";      /
 inline constexpr std::string_view kTopicDetection = "datri/detection";          // raw, per agent
 inline constexpr std::string_view kTopicTargetState = "datri/target_state";     // ground truth
 inline constexpr std::string_view kTopicTargetEstimate = "datri/target_estimate";
+inline constexpr std::string_view kTopicTargetTrack = "datri/target_track";
 inline constexpr std::string_view kTopicEpisode = "datri/episode";
 inline constexpr std::string_view kTopicTransition = "datri/transition";
 inline constexpr std::string_view kTopicPolicyWeights = "datri/policy_weights";

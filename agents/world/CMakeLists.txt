@@ -8,7 +8,7 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/worlds/easy.yaml DATRI_WORLD_EASY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS worlds/paper.yaml worlds/easy.yaml)
 configure_file(world_files.cc.in ${CMAKE_CURRENT_BINARY_DIR}/world_files.cc @ONLY)
 add_library(datri_world ${CMAKE_CURRENT_BINARY_DIR}/world_files.cc curriculum.cc env_config.cc spawn.cc global_state.cc
-                        perception.cc sensor_processes.cc step_rules.cc scoring.cc trace.cc world.cc)
+                        perception.cc sensor_processes.cc step_rules.cc scoring.cc tracking.cc trace.cc world.cc)
 datri_target_defaults(datri_world)
 target_link_libraries(datri_world PUBLIC datri_agents_task datri_target_core datri_channel_core
                                          datri_estimator_core)

@@ -29,6 +29,9 @@ struct StepMetrics {
   bool valid_ceiling = false;
   double error_m = 0.0;             // |p_est - p_WT| when tri_valid
   double sqrt_trace_m = 0.0;        // sqrt(tr Sigma_X), multi-source, when tri_valid
+  bool track_valid = false;         // the estimator's tracker holds a track (tracking.h)
+  double track_error_m = 0.0;       // |p_track - p_WT| when track_valid
+  double track_nees = 0.0;          // NEES of the track's position when track_valid
   int collisions = 0;               // agent pairs closer than d_min this step
   double mean_target_distance_m = 0.0;  // mean agent-target distance
   EndReason end = EndReason::kNone;     // why the episode ended at this step (kNone: it goes on)

@@ -30,6 +30,10 @@ template <> struct Bitwise<target::TargetMotion> : std::true_type {};
 // EstimatorScore holds a TriangulationResult (fixed-size Eigen members) and plain counts.
 struct EstimatorScore;
 template <> struct Bitwise<EstimatorScore> : std::true_type {};
+// TrackState holds the tracker (its configuration, fixed-size Eigen members, a fixed ring of
+// entries) and plain counts.
+struct TrackState;
+template <> struct Bitwise<TrackState> : std::true_type {};
 template <typename T, std::size_t N>
 struct Bitwise<std::array<T, N>> : Bitwise<T> {};
 

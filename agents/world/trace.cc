@@ -27,6 +27,8 @@ void WriteTraceHeader(std::ostream& out, int n) {
         << a << "_u,det" << a << "_v,est_aoi" << a << "_ns,est_gen" << a << "_step";
   }
   out << ",est_valid,est_x,est_y,est_z,est_sqrt_trace_m,est_error_m";
+  out << ",track_valid,track_x,track_y,track_z,track_vx,track_vy,track_vz,track_sqrt_trace_m,"
+         "track_error_m";
   for (int i = 0; i < n; ++i) out << ",reward" << i;
   out << ",terminated,truncated\n";
 }
@@ -49,6 +51,14 @@ void WriteTraceRow(std::ostream& out, const TraceRow& r, int n, double dt_s) {
     out << ',' << D(r.est_sqrt_trace_m) << ',' << D(r.est_error_m);
   } else {
     out << ",,,,,";
+  }
+  out << ',' << (r.track_valid ? 1 : 0);
+  if (r.track_valid) {
+    for (int k = 0; k < 3; ++k) out << ',' << D(r.p_track[k]);
+    for (int k = 0; k < 3; ++k) out << ',' << D(r.v_track[k]);
+    out << ',' << D(r.track_sqrt_trace_m) << ',' << D(r.track_error_m);
+  } else {
+    out << ",,,,,,,,";
   }
   for (int i = 0; i < n; ++i) {
     out << ',';

@@ -8,7 +8,9 @@
 // det<i>_valid, det<i>_u, det<i>_v, est_aoi<i>_ns (-1 without data), est_gen<i>_step (the held
 // record's generation step, -30 for a pre-roll record at 1 s before the start with dt = 1/30 s;
 // empty without data), then est_valid, est_x/y/z, est_sqrt_trace_m, est_error_m (empty when not
-// valid), reward<i> for each agent (the reward of the action taken at step - 1; empty at step 0),
+// valid), track_valid, track_x/y/z, track_vx/vy/vz, track_sqrt_trace_m (sqrt of the trace of
+// the track's position covariance), track_error_m (empty when no track; tracking.h),
+// reward<i> for each agent (the reward of the action taken at step - 1; empty at step 0),
 // terminated, truncated.
 #pragma once
 
@@ -35,6 +37,11 @@ struct TraceRow {
   Eigen::Vector3d p_est = Eigen::Vector3d::Zero();
   double est_sqrt_trace_m = 0.0;
   double est_error_m = 0.0;
+  bool track_valid = false;
+  Eigen::Vector3d p_track = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_track = Eigen::Vector3d::Zero();
+  double track_sqrt_trace_m = 0.0;
+  double track_error_m = 0.0;
   bool has_reward = false;
   std::array<float, agents::kMaxAgents> reward{};
   bool terminated = false;

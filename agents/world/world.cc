@@ -1,12 +1,16 @@
 #include "agents/world/world.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "agents/core/base/assert.h"
 #include "agents/world/seeds.h"
 #include "agents/world/spawn.h"
 
 namespace datri::world {
 
-World::World(const EnvConfig& config) : config_(&config), target_(config.target) {
+World::World(const EnvConfig& config)
+    : config_(&config), target_(config.target), track_(config) {
   const int n = config.num_agents;
   DATRI_ASSERT(n >= 1 && n <= agents::kMaxAgents, "World: num_agents outside [1, kMaxAgents]");
   links_.reserve(static_cast<std::size_t>(n * n));
@@ -30,6 +34,7 @@ void World::Reset(std::uint64_t episode_seed, const CurriculumLevels& levels) {
   lost_s_ = {};
   occlusion_ = {};
   pose_noise_ = {};
+  track_.Reset();
   const double delay = Level(levels, CurriculumDim::kCommDelay);
   const double drop = Level(levels, CurriculumDim::kCommDropout);
   auto reset = [&](RecordStream& s, int src, int dst) {
@@ -133,7 +138,14 @@ void World::Step(const float* actions, float* rewards) {
   m.collisions = o.collisions;
   m.mean_target_distance_m = dist_sum / n;
   m.end = o.end();
+  // The estimator scores from step 1 on (datri-estimator too), so the track starts there.
+  TrackHeld(c, estimator_held_.data(), time_s(), score_, track_);
+  const TrackScore ts = ScoreTrack(track_.estimate, p_T);
+  m.track_valid = ts.valid;
+  m.track_error_m = ts.error_m;
+  m.track_nees = ts.nees;
   accumulator_.Add(m.tri_valid, m.visible, m.error_m, o.collisions);
+  accumulator_.AddTrack(ts.valid, m.tri_valid, ts.error_m, ts.nees, kNees95Dof3);
   if (m.end != EndReason::kNone) last_episode_ = accumulator_.EndEpisode();
 }
 
@@ -153,6 +165,7 @@ void World::Save(StateWriter& out) const {
   out.Put(clean_view_);
   out.Put(estimator_held_);
   out.Put(score_);
+  out.Put(track_);
   out.Put(accumulator_);
   out.Put(last_episode_);
   out.Put(last_step_);
@@ -163,7 +176,7 @@ bool World::Load(StateReader& in) {
   return in.Get(episode_seed_) && in.Get(levels_) && in.Get(step_) && in.Get(agents_) &&
          in.Get(dynamics_) && in.Get(prev_action_) && in.Get(detection_) && in.Get(lost_s_) &&
          in.Get(target_) && in.GetVector(links_) && in.GetVector(to_estimator_) &&
-         in.Get(view_) && in.Get(clean_view_) && in.Get(estimator_held_) && in.Get(score_) &&
+         in.Get(view_) && in.Get(clean_view_) && in.Get(estimator_held_) && in.Get(score_) && in.Get(track_) &&
          in.Get(accumulator_) && in.Get(last_episode_) && in.Get(last_step_) &&
          in.Get(episode_return_);
 }
@@ -187,6 +200,12 @@ TraceRow MakeTraceRow(const World& w, int episode, const float* rewards) {
   r.p_est = e.p_WT;
   r.est_sqrt_trace_m = e.sqrt_trace;
   r.est_error_m = w.last_step().error_m;
+  const estimator::TrackEstimate& t = w.track().estimate;
+  r.track_valid = t.valid;
+  r.p_track = t.p_W;
+  r.v_track = t.v_W;
+  r.track_sqrt_trace_m = std::sqrt(std::max(0.0, t.cov(0, 0) + t.cov(1, 1) + t.cov(2, 2)));
+  r.track_error_m = t.valid ? (t.p_W - w.target().p_W).norm() : 0.0;
   r.has_reward = rewards != nullptr;
   r.terminated = w.step() > 0 && w.last_step().end != EndReason::kNone &&
                  w.last_step().end != EndReason::kTruncated;

@@ -10,7 +10,8 @@
 //      streams to each teammate and the stream to the estimator (delays, sample-and-hold, AoI);
 //   3. each agent's view from its held records, with its triangulation (AssembleView);
 //   4. safety, termination and truncation (EvaluateStep), each agent's reward (AgentReward);
-//   5. the estimator's step metrics from the records it holds (ScoreHeld, ScoreStep).
+//   5. the estimator's step metrics from the records it holds (ScoreHeld, ScoreStep), and its
+//      target track (TrackHeld, ScoreTrack).
 // Every random draw comes from the seed table (seeds.h), so the processes of the distributed
 // system, which call the same functions for their part, reproduce a world step by step.
 #pragma once
@@ -30,6 +31,7 @@
 #include "agents/world/state_archive.h"
 #include "agents/world/step_rules.h"
 #include "agents/world/trace.h"
+#include "agents/world/tracking.h"
 #include "estimator/core/metrics.h"
 #include "target/core/target_motion.h"
 
@@ -63,6 +65,8 @@ class World {
   // What the estimator holds of agent i (noisy path) and its triangulation.
   const agents::HeldRecord& estimator_held(int i) const { return estimator_held_[i]; }
   const EstimatorScore& estimator_score() const { return score_; }
+  // The estimator's target track at this step (tracking.h).
+  const TrackState& track() const { return track_; }
   const StepMetrics& last_step() const { return last_step_; }
   // The metrics of the episode that the last step ended (valid when last_step().end != kNone).
   const estimator::EpisodeMetrics& last_episode() const { return last_episode_; }
@@ -105,6 +109,7 @@ class World {
   std::array<agents::AgentView, agents::kMaxAgents> clean_view_{};
   std::array<agents::HeldRecord, agents::kMaxAgents> estimator_held_{};
   EstimatorScore score_;
+  TrackState track_;
 
   estimator::EpisodeAccumulator accumulator_;
   estimator::EpisodeMetrics last_episode_;

@@ -1,5 +1,7 @@
 #include "deploy/launcher/trace_collector.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "agents/world/perception.h"
@@ -11,11 +13,12 @@ TraceCollector::TraceCollector(const runtime::Scenario& scenario, bus::Bus& bus,
       state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
       det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
       transition_sub_(bus.Subscriber<bus::Transition>(bus::kTopicTransition)),
+      track_sub_(bus.Subscriber<bus::TargetTrack>(bus::kTopicTargetTrack)),
       max_episodes_(max_episodes) {}
 
 int TraceCollector::WritersMatched() const {
   return state_sub_.MatchedPublishers() + det_sub_.MatchedPublishers() +
-         transition_sub_.MatchedPublishers();
+         transition_sub_.MatchedPublishers() + track_sub_.MatchedPublishers();
 }
 
 TraceCollector::Row& TraceCollector::At(std::uint32_t episode, std::uint32_t step) {
@@ -58,6 +61,14 @@ void TraceCollector::Take(const std::vector<bus::TargetState>& truth,
       r.row.est_aoi_ns[i] = i < e.aoi_ns.size() ? e.aoi_ns[i] : -1;
     r.parts |= 2;
   }
+  for (const auto& t : track_sub_.Take()) {
+    if (t.step == 0 || !Keeps(t.episode_id)) continue;
+    world::TraceRow& r = At(t.episode_id, t.step).row;
+    r.track_valid = t.valid;
+    r.p_track = {t.p_W[0], t.p_W[1], t.p_W[2]};
+    r.v_track = {t.v_W[0], t.v_W[1], t.v_W[2]};
+    r.track_sqrt_trace_m = std::sqrt(std::max(0.0, t.cov[0] + t.cov[7] + t.cov[14]));
+  }
   // Transition k - 1 carries the reward and the done flags observed at step k.
   for (const auto& tr : transition_sub_.Take()) {
     if (tr.agent_id >= n || !Keeps(tr.episode_id)) continue;
@@ -82,6 +93,7 @@ void TraceCollector::Write(std::ostream& out) const {
     for (int i = 0; i < n; ++i)
       if ((r.parts & (4 << i)) == 0) row.p_agents[i].setConstant(nan);
     row.est_error_m = row.est_valid ? (row.p_est - row.p_WT).norm() : 0.0;
+    row.track_error_m = row.track_valid ? (row.p_track - row.p_WT).norm() : 0.0;
     world::WriteTraceRow(out, row, n, sc_.env.dt_s);
   }
 }

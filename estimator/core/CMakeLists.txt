@@ -1,10 +1,11 @@
 # datri_estimator_core: ray-intersection triangulation, multi-source and angular-only
-# covariance, validity rules, evaluation metrics. Plain structs in and out; no DDS.
+# covariance, validity rules, the target tracker, evaluation metrics. Plain structs in and out; no DDS.
 add_library(datri_estimator_core
   camera_observation.cc
   config.cc
   metrics.cc
   metrics_json.cc
+  tracker.cc
   triangulation.cc)
 datri_target_defaults(datri_estimator_core)
 target_link_libraries(datri_estimator_core PUBLIC datri_base Eigen3::Eigen yaml-cpp

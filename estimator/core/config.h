@@ -42,6 +42,24 @@ struct NoiseSigmas {
   bool operator==(const NoiseSigmas&) const = default;
 };
 
+// The target tracker (estimator/core/tracker.h).
+struct TrackerConfig {
+  double accel_psd = 1.0;  // m^2/s^3, spectral density q of the white-noise acceleration of
+                           // the constant-velocity model per axis; (0, 1e4]
+  double init_velocity_sigma_mps = 5.0;  // m/s, 1 sigma per axis of the initial velocity
+                                          // (unknown at start); (0, 1e3]
+  double max_coast_s = 2.0;  // s, a track whose newest measurement is older is dropped; (0, 60]
+  double max_position_sigma_m = 50.0;  // m, sqrt(trace P_pos) above this drops the track;
+                                       // (0, 1e5]
+  double gate_chi2 = 18.42;  // 1, innovation NIS above this is refused; 18.42 is the 99.99 %
+                             // quantile of chi-square with 2 dof; (0, 1e6]
+  int max_consecutive_gated = 5;  // gated measurements in a row that drop the track; [1, 1000]
+  double window_s = 1.0;  // s, out-of-order measurements older than the newest by more than
+                          // this are refused as too late; (0, 60]
+
+  bool operator==(const TrackerConfig&) const = default;
+};
+
 struct EstimatorConfig {
   double min_ray_angle_deg = 2.0;  // deg, the widest pair of rays must subtend at least this
                                    // angle (lines, so 180 deg counts as 0); [0, 90]
@@ -59,6 +77,7 @@ struct EstimatorConfig {
   bool weighted_refinement = true;
   CovarianceModel covariance_model = CovarianceModel::kMultiSource;  // "multi_source" or
                                                                      // "angular_only" in YAML
+  TrackerConfig tracker;  // the delay-compensating tracker beside the triangulation
 
   bool operator==(const EstimatorConfig&) const = default;
 };
@@ -75,6 +94,17 @@ void VisitFields(C& s, V& v) {
   v("principal", s.principal, Range(0.0, 1e3));
 }
 
+template <ConfigOf<TrackerConfig> C, class V>
+void VisitFields(C& c, V& v) {
+  v("accel_psd", c.accel_psd, Above(0.0, 1e4));
+  v("init_velocity_sigma_mps", c.init_velocity_sigma_mps, Above(0.0, 1e3));
+  v("max_coast_s", c.max_coast_s, Above(0.0, 60.0));
+  v("max_position_sigma_m", c.max_position_sigma_m, Above(0.0, 1e5));
+  v("gate_chi2", c.gate_chi2, Above(0.0, 1e6));
+  v("max_consecutive_gated", c.max_consecutive_gated, Range(1, 1000));
+  v("window_s", c.window_s, Above(0.0, 60.0));
+}
+
 template <ConfigOf<EstimatorConfig> C, class V>
 void VisitFields(C& c, V& v) {
   v("min_ray_angle_deg", c.min_ray_angle_deg, Range(0.0, 90.0));
@@ -83,6 +113,7 @@ void VisitFields(C& c, V& v) {
   v("sigma", c.sigma);
   v("weighted_refinement", c.weighted_refinement);
   v("covariance_model", c.covariance_model);
+  v("tracker", c.tracker);
 }
 
 // Throw datri::ConfigError naming the field (path prefix, e.g. "estimator.sigma.pixel").

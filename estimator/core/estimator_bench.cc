@@ -1,5 +1,5 @@
 // Per-call cost of triangulation with and without covariance, against OpenCV's linear
-// two-view triangulation on the same inputs.
+// two-view triangulation on the same inputs; the tracker's cost per 30 Hz step.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -11,6 +11,7 @@
 #include "agents/core/base/rng.h"
 #include "estimator/core/camera_observation.h"
 #include "estimator/core/opencv_reference.h"
+#include "estimator/core/tracker.h"
 #include "estimator/core/triangulation.h"
 
 namespace {
@@ -115,6 +116,53 @@ void BM_OpenCvTriangulatePoints(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_OpenCvTriangulatePoints);
+
+// One 30 Hz step of the tracker with C = 2 cameras, each giving a new measurement every step,
+// the second one step late (so every step inserts out of order and replays one entry), then
+// the query at the step's time. The target circles at 2 m/s (radius 20 m); the track runs on
+// for the whole benchmark (its buffer full, as in a long episode).
+void BM_TrackerStep(benchmark::State& state) {
+  const bool out_of_order = state.range(0) != 0;
+  const Eigen::Vector3d aim(0, 0, 30);
+  const std::array<CameraObservation, 2> base = {LookAt({-70, -20, 25}, aim),
+                                                 LookAt({60, -50, 35}, aim)};
+  datri::Rng rng(5);
+  datri::estimator::TargetTracker tracker;
+  tracker.Initialize(aim, Eigen::Matrix3d::Identity(), 0.0);
+  constexpr double kDt = 1.0 / 30.0;
+  // Measurements are made outside the timed region in batches.
+  constexpr int kBatch = 4096;
+  std::vector<std::array<CameraObservation, 2>> batch(kBatch);
+  std::int64_t k = 0;
+  auto fill = [&] {
+    for (int b = 0; b < kBatch; ++b) {
+      const double t = (k + b) * kDt;
+      const Eigen::Vector3d p = aim + 20.0 * Eigen::Vector3d(std::cos(0.1 * t), std::sin(0.1 * t), 0);
+      for (int c = 0; c < 2; ++c) {
+        batch[b][c] = base[c];
+        batch[b][c].uv = datri::estimator::Project(base[c], p) +
+                         Eigen::Vector2d(rng.Normal(0, 2), rng.Normal(0, 2));
+      }
+    }
+  };
+  int b = kBatch;
+  for (auto _ : state) {
+    if (b == kBatch) {
+      state.PauseTiming();
+      fill();
+      b = 0;
+      state.ResumeTiming();
+    }
+    const double t = (k + 1) * kDt;
+    tracker.Add(batch[b][0], t, 0);
+    tracker.Add(batch[b][1], out_of_order ? t - kDt : t, 1);
+    benchmark::DoNotOptimize(tracker.Query(t));
+    ++b;
+    ++k;
+  }
+  state.counters["active"] = tracker.Active() ? 1 : 0;
+}
+BENCHMARK(BM_TrackerStep)->Arg(0)->Arg(1)->ArgName("out_of_order");
 
 }  // namespace
 

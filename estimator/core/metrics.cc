@@ -21,6 +21,19 @@ void EpisodeAccumulator::Add(bool valid_tri, bool visible, double error_m, int c
   ++steps_;
 }
 
+void EpisodeAccumulator::AddTrack(bool valid_track, bool valid_tri, double error_m, double nees,
+                                  double nees_bound) {
+  if (!valid_track) return;
+  ++track_steps_;
+  track_sum_sq_ += error_m * error_m;
+  track_sum_nees_ += nees;
+  if (nees <= nees_bound) ++track_in95_;
+  if (valid_tri) {
+    ++track_tri_steps_;
+    track_tri_sum_sq_ += error_m * error_m;
+  }
+}
+
 EpisodeMetrics EpisodeAccumulator::EndEpisode() {
   EpisodeMetrics m;
   m.steps = steps_;
@@ -36,6 +49,16 @@ EpisodeMetrics EpisodeAccumulator::EndEpisode() {
   m.collision_events = collisions_;
   m.collisions_pct = static_cast<double>(collisions_) * per_step;
   m.track_loss = track_loss_;
+  m.track_steps = track_steps_;
+  m.track_valid_pct = track_steps_ * per_step;
+  m.has_track_rmse = track_steps_ > 0;
+  if (m.has_track_rmse) {
+    m.track_rmse_m = std::sqrt(track_sum_sq_ / track_steps_);
+    m.track_nees_mean = track_sum_nees_ / track_steps_;
+    m.track_nees_in95_pct = 100.0 * track_in95_ / track_steps_;
+  }
+  m.has_track_rmse_tri = track_tri_steps_ > 0;
+  if (m.has_track_rmse_tri) m.track_rmse_tri_m = std::sqrt(track_tri_sum_sq_ / track_tri_steps_);
   *this = EpisodeAccumulator();
   return m;
 }
@@ -77,6 +100,7 @@ AggregateMetrics MetricsAggregator::Summarize(double lo_pct, double hi_pct) cons
   AggregateMetrics a;
   a.episodes = static_cast<int>(episodes_.size());
   std::vector<double> rmse, valid, vis, conv, coll, loss;
+  std::vector<double> t_valid, t_rmse, t_rmse_tri, t_nees, t_in95;
   for (const EpisodeMetrics& m : episodes_) {
     if (m.has_rmse) rmse.push_back(m.rmse_m);
     valid.push_back(m.tri_valid_pct);
@@ -84,6 +108,13 @@ AggregateMetrics MetricsAggregator::Summarize(double lo_pct, double hi_pct) cons
     conv.push_back(m.convergence_steps);
     coll.push_back(m.collisions_pct);
     loss.push_back(m.track_loss);
+    t_valid.push_back(m.track_valid_pct);
+    if (m.has_track_rmse) {
+      t_rmse.push_back(m.track_rmse_m);
+      t_nees.push_back(m.track_nees_mean);
+      t_in95.push_back(m.track_nees_in95_pct);
+    }
+    if (m.has_track_rmse_tri) t_rmse_tri.push_back(m.track_rmse_tri_m);
   }
   a.rmse_m = ClippedSummary(std::move(rmse), lo_pct, hi_pct);
   a.tri_valid_pct = ClippedSummary(std::move(valid), lo_pct, hi_pct);
@@ -91,6 +122,11 @@ AggregateMetrics MetricsAggregator::Summarize(double lo_pct, double hi_pct) cons
   a.convergence_steps = ClippedSummary(std::move(conv), lo_pct, hi_pct);
   a.collisions_pct = ClippedSummary(std::move(coll), lo_pct, hi_pct);
   a.track_loss = ClippedSummary(std::move(loss), lo_pct, hi_pct);
+  a.track_valid_pct = ClippedSummary(std::move(t_valid), lo_pct, hi_pct);
+  a.track_rmse_m = ClippedSummary(std::move(t_rmse), lo_pct, hi_pct);
+  a.track_rmse_tri_m = ClippedSummary(std::move(t_rmse_tri), lo_pct, hi_pct);
+  a.track_nees_mean = ClippedSummary(std::move(t_nees), lo_pct, hi_pct);
+  a.track_nees_in95_pct = ClippedSummary(std::move(t_in95), lo_pct, hi_pct);
   return a;
 }
 

@@ -13,6 +13,16 @@
 //                   kept in the aggregate, so failing to converge counts as slow convergence.
 //   collisions_pct  100 * (sum of collision events) / steps.
 //   track_loss      number of valid -> invalid transitions between consecutive steps.
+// The target tracker's (tracker.h; not part of the paper's table), over the steps it was given
+// (AddTrack):
+//   track_valid_pct  100 * (steps with an active track) / steps.
+//   track_rmse_m     sqrt(mean squared track error over the steps with a track); has_track_rmse.
+//   track_rmse_tri_m the same over the steps whose triangulation is also valid (the steps both
+//                    estimates answer); has_track_rmse_tri.
+//   track_nees_mean  mean NEES of the track's position, e^T P_pos^-1 e (3 dof: 3 when the
+//                    covariance is consistent), over the steps with a track.
+//   track_nees_in95_pct  100 * (those steps with NEES <= the chi-square 3-dof 95 % quantile)
+//                    / (steps with a track).
 //
 // Aggregation (per metric, independently): with p5 and p95 the 5th and 95th percentiles of the
 // episode values (linear interpolation between order statistics, as numpy's default), values
@@ -40,6 +50,14 @@ struct EpisodeMetrics {
   std::int64_t collision_events = 0;
   double collisions_pct = 0.0;
   int track_loss = 0;
+  int track_steps = 0;
+  double track_valid_pct = 0.0;
+  bool has_track_rmse = false;
+  double track_rmse_m = 0.0;
+  bool has_track_rmse_tri = false;
+  double track_rmse_tri_m = 0.0;
+  double track_nees_mean = 0.0;
+  double track_nees_in95_pct = 0.0;
 };
 
 // Accumulates one episode at a time; Add is allocation-free.
@@ -49,6 +67,9 @@ class EpisodeAccumulator {
   // error_m: |p_WT estimate - truth| (read only when valid_tri); collision_count: collision
   // events in this step (>= 0).
   void Add(bool valid_tri, bool visible, double error_m, int collision_count);
+  // The tracker at the same step (call after Add): valid_track: a track exists; error_m and
+  // nees read only when valid_track; valid_tri as given to Add.
+  void AddTrack(bool valid_track, bool valid_tri, double error_m, double nees, double nees_bound);
   // Metrics of the steps added since the last EndEpisode (or construction); then resets.
   EpisodeMetrics EndEpisode();
   int steps() const { return steps_; }
@@ -62,6 +83,12 @@ class EpisodeAccumulator {
   std::int64_t collisions_ = 0;
   int track_loss_ = 0;
   bool prev_valid_ = false;
+  int track_steps_ = 0;
+  int track_tri_steps_ = 0;
+  int track_in95_ = 0;
+  double track_sum_sq_ = 0.0;
+  double track_tri_sum_sq_ = 0.0;
+  double track_sum_nees_ = 0.0;
 };
 
 struct MetricSummary {
@@ -89,6 +116,11 @@ struct AggregateMetrics {
   MetricSummary convergence_steps;
   MetricSummary collisions_pct;
   MetricSummary track_loss;
+  MetricSummary track_valid_pct;      // over every episode
+  MetricSummary track_rmse_m;         // over episodes with has_track_rmse
+  MetricSummary track_rmse_tri_m;     // over episodes with has_track_rmse_tri
+  MetricSummary track_nees_mean;      // over episodes with has_track_rmse
+  MetricSummary track_nees_in95_pct;  // over episodes with has_track_rmse
 };
 
 class MetricsAggregator {

@@ -14,7 +14,12 @@ nlohmann::json AggregateJson(const AggregateMetrics& a) {
           {"visibility_pct", SummaryJson(a.visibility_pct)},
           {"convergence_steps", SummaryJson(a.convergence_steps)},
           {"collisions_pct", SummaryJson(a.collisions_pct)},
-          {"track_loss", SummaryJson(a.track_loss)}};
+          {"track_loss", SummaryJson(a.track_loss)},
+          {"track_valid_pct", SummaryJson(a.track_valid_pct)},
+          {"track_rmse_m", SummaryJson(a.track_rmse_m)},
+          {"track_rmse_tri_m", SummaryJson(a.track_rmse_tri_m)},
+          {"track_nees_mean", SummaryJson(a.track_nees_mean)},
+          {"track_nees_in95_pct", SummaryJson(a.track_nees_in95_pct)}};
 }
 
 }  // namespace datri::estimator

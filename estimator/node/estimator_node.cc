@@ -27,7 +27,9 @@ EstimatorNode::EstimatorNode(const runtime::Scenario& scenario, bus::Bus& bus)
       episode_sub_(bus.Subscriber<bus::Episode>(bus::kTopicEpisode)),
       target_sub_(bus.Subscriber<bus::TargetState>(bus::kTopicTargetState)),
       state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
-      estimate_pub_(bus.Publisher<bus::TargetEstimate>(bus::kTopicTargetEstimate)) {
+      estimate_pub_(bus.Publisher<bus::TargetEstimate>(bus::kTopicTargetEstimate)),
+      track_pub_(bus.Publisher<bus::TargetTrack>(bus::kTopicTargetTrack)),
+      track_(scenario.env) {
   if (n_ > agents::kMaxAgents)
     throw ConfigError("env.num_agents", "datri-estimator supports at most " +
                                             std::to_string(agents::kMaxAgents) + " agents");
@@ -50,6 +52,7 @@ void EstimatorNode::StartEpisode(const bus::Episode& ep) {
   truth_.clear();
   next_step_ = 1;
   acc_ = EpisodeAccumulator{};
+  track_.Reset();
 }
 
 void EstimatorNode::TakeInputs() {
@@ -186,6 +189,11 @@ void EstimatorNode::Score(std::uint32_t step, StepTruth& s) {
   }
   const int collisions = world::CountCollisions(sc_.env, p.data(), present.data());
   acc_.Add(m.tri_valid, m.visible, m.error_m, collisions);
+  world::TrackHeld(sc_.env, held.data(), world::StepTimeS(sc_.env, static_cast<int>(step)), score,
+                   track_);
+  const world::TrackScore ts = world::ScoreTrack(track_.estimate, s.p_T);
+  acc_.AddTrack(ts.valid, m.tri_valid, ts.error_m, ts.nees, world::kNees95Dof3);
+  PublishTrack(step);
   const estimator::TriangulationResult& r = score.estimate;
   est.header = {static_cast<std::uint32_t>(sc_.system.estimator_id), seq_++,
                 runtime::StampNs(sc_, step)};
@@ -200,6 +208,25 @@ void EstimatorNode::Score(std::uint32_t step, StepTruth& s) {
     for (int b = 0; b < 3; ++b) est.cov[a * 3 + b] = r.cov(a, b);
   est.sqrt_trace = r.valid ? r.sqrt_trace : 0.0;
   estimate_pub_.Publish(est);
+}
+
+void EstimatorNode::PublishTrack(std::uint32_t step) {
+  const TrackEstimate& t = track_.estimate;
+  bus::TargetTrack m;
+  m.header = {static_cast<std::uint32_t>(sc_.system.estimator_id), track_seq_++,
+              runtime::StampNs(sc_, step)};
+  m.episode_id = episode_.episode_id;
+  m.step = step;
+  m.valid = t.valid;
+  for (int c = 0; c < 3; ++c) {
+    m.p_W[c] = t.p_W[c];
+    m.v_W[c] = t.v_W[c];
+  }
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b) m.cov[a * 6 + b] = t.cov(a, b);
+  m.newest_age_ns = t.valid ? std::llround(t.newest_age_s * 1e9) : -1;
+  m.applied = static_cast<std::uint64_t>(t.applied);
+  track_pub_.Publish(m);
 }
 
 void EstimatorNode::ScoreReady(bool force_all, std::uint32_t up_to) {
@@ -250,8 +277,11 @@ void EstimatorNode::FinishEpisode(std::uint32_t steps) {
   const EpisodeMetrics m = acc_.EndEpisode();
   agg_.Add(m);
   episode_ids_.push_back(episode_.episode_id);
-  spdlog::info("estimator: episode {} steps {} rmse {:.3f} m valid {:.1f}% visible {:.1f}%",
-               episode_.episode_id, m.steps, m.rmse_m, m.tri_valid_pct, m.visibility_pct);
+  spdlog::info(
+      "estimator: episode {} steps {} rmse {:.3f} m valid {:.1f}% visible {:.1f}% track rmse "
+      "{:.3f} m ({:.1f}% of steps)",
+      episode_.episode_id, m.steps, m.rmse_m, m.tri_valid_pct, m.visibility_pct, m.track_rmse_m,
+      m.track_valid_pct);
   in_episode_ = false;
   next_episode_id_ = episode_.episode_id + 1;
 }
@@ -267,7 +297,12 @@ void EstimatorNode::WriteMetrics() const {
                              {"tri_valid_pct", m.tri_valid_pct}, {"visibility_pct", m.visibility_pct},
                              {"converged", m.converged}, {"convergence_steps", m.convergence_steps},
                              {"collision_events", m.collision_events},
-                             {"collisions_pct", m.collisions_pct}, {"track_loss", m.track_loss}});
+                             {"collisions_pct", m.collisions_pct}, {"track_loss", m.track_loss},
+                             {"track_valid_pct", m.track_valid_pct},
+                             {"has_track_rmse", m.has_track_rmse}, {"track_rmse_m", m.track_rmse_m},
+                             {"track_rmse_tri_m", m.track_rmse_tri_m},
+                             {"track_nees_mean", m.track_nees_mean},
+                             {"track_nees_in95_pct", m.track_nees_in95_pct}});
   }
   j["aggregate"] = AggregateJson(agg_.Summarize(kSummaryLoPct, kSummaryHiPct));
   AddBuildInfo(j);

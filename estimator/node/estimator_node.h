@@ -11,6 +11,9 @@
 //   writes  datri/target_estimate    one per step: multi-source triangulation of the held
 //                                    records, validity reason, covariance, AoI per agent [wall ns]
 //
+//   writes  datri/target_track       one per step: the tracker's target at the step's time
+//                                    (world::TrackHeld: the simulator's call)
+//
 //   reads   datri/lockstep/step_done lockstep, dst_id == system.estimator_id: the channel's end of
 //                                    each step
 //
@@ -30,6 +33,7 @@
 #include "agents/core/observation.h"
 #include "agents/core/record.h"
 #include "agents/world/sensor_processes.h"
+#include "agents/world/tracking.h"
 #include "idl/runtime/node_support.h"
 #include "idl/runtime/early_inputs.h"
 #include "idl/runtime/pairing.h"
@@ -72,6 +76,7 @@ class EstimatorNode {
   void Accept(const bus::AgentState& s, const bus::Detection& d);
   bool LockstepComplete(std::uint32_t step) const;
   void Score(std::uint32_t step, StepTruth& s);
+  void PublishTrack(std::uint32_t step);
   void ScoreReady(bool force_all, std::uint32_t up_to);
   void WriteMetrics() const;
 
@@ -84,6 +89,7 @@ class EstimatorNode {
   std::optional<bus::TopicSubscriber<bus::LinkAgentState>> link_state_sub_;
   std::optional<bus::TopicSubscriber<bus::LinkDetection>> link_det_sub_;
   bus::TopicPublisher<bus::TargetEstimate> estimate_pub_;
+  bus::TopicPublisher<bus::TargetTrack> track_pub_;
 
   bool in_episode_ = false;
   bus::Episode episode_{};
@@ -102,10 +108,11 @@ class EstimatorNode {
   std::map<std::uint32_t, std::array<std::uint32_t, 2>> arrived_;  // lockstep: step -> per topic
   std::map<std::uint32_t, StepTruth> truth_;
   std::uint32_t next_step_ = 1;
+  world::TrackState track_;
   EpisodeAccumulator acc_;
   MetricsAggregator agg_;
   std::vector<std::uint32_t> episode_ids_;
-  std::uint64_t seq_ = 0, rejected_ = 0;
+  std::uint64_t seq_ = 0, track_seq_ = 0, rejected_ = 0;
   int episodes_done_ = 0;
 };
 

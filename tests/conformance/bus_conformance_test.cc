@@ -339,7 +339,7 @@ TEST(BusOptions, EnvironmentOverrides) {
 }
 
 TEST(TopicTable, ControlTopicsReliableStateTopicsBestEffort) {
-  EXPECT_EQ(TopicTable().size(), 14u);
+  EXPECT_EQ(TopicTable().size(), 15u);
   for (const TopicInfo& t : TopicTable()) {
     const bool control = t.name == kTopicEpisode || t.name == kTopicTransition ||
                          t.name == kTopicPolicyWeights || t.name == kTopicChannelStats ||

@@ -38,6 +38,7 @@ TEST(FastDdsConvert, EveryTypeRoundTripsThroughCdr) {
     FastRoundTrip(MakeTargetState(i));
     FastRoundTrip(MakeDetection(i));
     FastRoundTrip(MakeTargetEstimate(i));
+    FastRoundTrip(MakeTargetTrack(i));
     FastRoundTrip(MakeEpisode(i));
     FastRoundTrip(MakeTransition(i));
     FastRoundTrip(MakePolicyWeights(i, 5000));
@@ -92,6 +93,7 @@ TEST(CycloneDdsConvert, EveryTypeRoundTrips) {
     CycloneRoundTrip(MakeTargetState(i));
     CycloneRoundTrip(MakeDetection(i));
     CycloneRoundTrip(MakeTargetEstimate(i));
+    CycloneRoundTrip(MakeTargetTrack(i));
     CycloneRoundTrip(MakeEpisode(i));
     CycloneRoundTrip(MakeTransition(i));
     CycloneRoundTrip(MakePolicyWeights(i, 5000));

@@ -64,6 +64,20 @@ Detection MakeDetection(uint32_t i) {
   return m;
 }
 
+TargetTrack MakeTargetTrack(uint32_t i) {
+  TargetTrack m;
+  m.header = MakeHeader(i);
+  m.episode_id = 7 + i;
+  m.step = 8 + i;
+  m.valid = (i % 2) == 0;
+  m.p_W = {D(i, 4), D(i, 5), D(i, 6)};
+  m.v_W = {D(i, 7) * 1e-2, -D(i, 8) * 1e-2, D(i, 9) * 1e-3};
+  for (int k = 0; k < 36; ++k) m.cov[k] = D(i, 40 + k) * 1e-4;
+  m.newest_age_ns = 133'000'000 + i;
+  m.applied = (1ULL << 33) + i;
+  return m;
+}
+
 TargetEstimate MakeTargetEstimate(uint32_t i) {
   TargetEstimate m;
   m.header = MakeHeader(i);

@@ -18,6 +18,7 @@ AgentState MakeAgentState(uint32_t i);
 TargetState MakeTargetState(uint32_t i);
 Detection MakeDetection(uint32_t i);
 TargetEstimate MakeTargetEstimate(uint32_t i);
+TargetTrack MakeTargetTrack(uint32_t i);
 Episode MakeEpisode(uint32_t i);
 Transition MakeTransition(uint32_t i);
 // `floats` values in total over a few tensors (4 bytes each on the wire).
@@ -33,6 +34,7 @@ template <> inline AgentState MakeSample(uint32_t i) { return MakeAgentState(i);
 template <> inline TargetState MakeSample(uint32_t i) { return MakeTargetState(i); }
 template <> inline Detection MakeSample(uint32_t i) { return MakeDetection(i); }
 template <> inline TargetEstimate MakeSample(uint32_t i) { return MakeTargetEstimate(i); }
+template <> inline TargetTrack MakeSample(uint32_t i) { return MakeTargetTrack(i); }
 template <> inline Episode MakeSample(uint32_t i) { return MakeEpisode(i); }
 template <> inline Transition MakeSample(uint32_t i) { return MakeTransition(i); }
 template <> inline PolicyWeights MakeSample(uint32_t i) { return MakePolicyWeights(i); }

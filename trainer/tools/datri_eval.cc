@@ -151,7 +151,8 @@ void WriteSweep(const datri::world::EnvConfig& base, const Args& a, bool tty) {
   const bool delay = a.sweep == "delay";
   csv << (delay ? "latency_mean_ms" : "target_speed_mps")
       << ",N,rmse_m,rmse_std_m,sqrt_trace_m,tri_valid_pct,visibility_pct,convergence_steps,"
-         "collisions_pct,track_loss,tri_valid_ceiling_pct\n";
+         "collisions_pct,track_loss,tri_valid_ceiling_pct,track_rmse_m,track_rmse_tri_m,"
+         "track_valid_pct,track_nees_mean\n";
   for (int k = 0; k < a.sweep_points; ++k) {
     const double frac = a.sweep_points > 1 ? double(k) / (a.sweep_points - 1) : 0.0;
     datri::world::EnvConfig cfg = base;
@@ -176,7 +177,9 @@ void WriteSweep(const datri::world::EnvConfig& base, const Args& a, bool tty) {
     csv << value << "," << r.n << "," << m.rmse_m.mean << "," << m.rmse_m.std << ","
         << r.mean_sqrt_trace_m << "," << m.tri_valid_pct.mean << "," << m.visibility_pct.mean
         << "," << m.convergence_steps.mean << "," << m.collisions_pct.mean << ","
-        << m.track_loss.mean << "," << r.valid_ceiling_pct.mean << "\n";
+        << m.track_loss.mean << "," << r.valid_ceiling_pct.mean << "," << m.track_rmse_m.mean
+        << "," << m.track_rmse_tri_m.mean << "," << m.track_valid_pct.mean << ","
+        << m.track_nees_mean.mean << "\n";
   }
   std::printf("wrote %s\n", a.sweep_csv.c_str());
 }
@@ -292,6 +295,7 @@ int main(int argc, char** argv) {
     const TableRow row = MakeRow(a.name.empty() ? a.policy : a.name, res);
     const std::string md = MarkdownTable({row});
     std::printf("%s", md.c_str());
+    std::printf("%s", TrackerLine(row).c_str());
     std::printf("(%lld world steps in %.1f s, %.0f steps/s)\n", static_cast<long long>(res.steps),
                 res.wall_s, res.steps / std::max(res.wall_s, 1e-9));
     // The detector's random misses are drawn alike for every policy on a seed: no policy's tri

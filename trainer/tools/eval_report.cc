@@ -48,6 +48,18 @@ std::string MarkdownTable(const std::vector<TableRow>& rows) {
   return s;
 }
 
+std::string TrackerLine(const TableRow& r) {
+  const auto& m = r.metrics;
+  if (m.track_rmse_m.n_total == 0) return "tracker: no track in any episode\n";
+  std::string s = "tracker: track RMSE " + MeanStd(m.track_rmse_m, "%.3f") + " m over " +
+                  Fmt("%.1f", m.track_valid_pct.mean) + " % of steps";
+  if (m.track_rmse_tri_m.n_total > 0)
+    s += " (" + Fmt("%.3f", m.track_rmse_tri_m.mean) + " m on the triangulation's valid steps)";
+  s += "; position NEES mean " + Fmt("%.2f", m.track_nees_mean.mean) + " (3 when consistent), " +
+       Fmt("%.1f", m.track_nees_in95_pct.mean) + " % of steps inside the 95 % bound\n";
+  return s;
+}
+
 nlohmann::json RowJson(const TableRow& r) {
   nlohmann::json j = estimator::AggregateJson(r.metrics);
   j["method"] = r.method;

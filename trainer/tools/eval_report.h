@@ -26,5 +26,7 @@ std::string RmseCell(double mean_m, double std_m, int episodes_with_estimate);
 TableRow MakeRow(const std::string& method, const EvalResult& r);
 std::string MarkdownTable(const std::vector<TableRow>& rows);
 nlohmann::json RowJson(const TableRow& row);
+// One line on the estimator's tracker (beside the table: not a paper metric).
+std::string TrackerLine(const TableRow& row);
 
 }  // namespace datri::trainer

@@ -225,8 +225,8 @@ TEST(DatriEval, TraceRowsFollowTheEpisodes) {
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
     if (!line.empty() && line.back() == ',') cells.push_back("");
-    // 3 + target 3 + 2 agents x 8 + estimate 6 + 2 rewards + 2 flags
-    ASSERT_EQ(cells.size(), 32u) << line;
+    // 3 + target 3 + 2 agents x 8 + estimate 6 + track 9 + 2 rewards + 2 flags
+    ASSERT_EQ(cells.size(), 41u) << line;
     rows.push_back(cells);
   }
   ASSERT_EQ(rows.size(), 60u);  // 2 episodes x 30 steps of 1/30 s
@@ -237,9 +237,9 @@ TEST(DatriEval, TraceRowsFollowTheEpisodes) {
     const int step = static_cast<int>(k % 30) + 1;
     EXPECT_EQ(rows[k][0], std::to_string(k / 30)) << k;
     EXPECT_EQ(rows[k][1], std::to_string(step)) << k;
-    EXPECT_EQ(rows[k][30], "0") << k;                        // terminated
-    EXPECT_EQ(rows[k][31], step == 30 ? "1" : "0") << k;     // truncated
-    EXPECT_FALSE(rows[k][28].empty() || rows[k][29].empty()) << k;  // both rewards
+    EXPECT_EQ(rows[k][39], "0") << k;                        // terminated
+    EXPECT_EQ(rows[k][40], step == 30 ? "1" : "0") << k;     // truncated
+    EXPECT_FALSE(rows[k][37].empty() || rows[k][38].empty()) << k;  // both rewards
     for (int a = 0; a < 2; ++a) {
       const int c = 6 + 8 * a;
       const long long aoi_ns = std::stoll(rows[k][c + 6]);

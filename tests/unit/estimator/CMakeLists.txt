@@ -3,6 +3,7 @@ add_executable(estimator_core_test
   covariance_mc_test.cc
   jacobian_test.cc
   metrics_test.cc
+  tracker_test.cc
   triangulation_test.cc)
 datri_target_defaults(estimator_core_test)
 target_link_libraries(estimator_core_test PRIVATE datri_estimator_core OpenCV::calib3d

@@ -14,6 +14,7 @@ inline EstimatorConfig NonDefaultEstimator() {
   c.sigma = {1.5, 0.25, 0.01, 0.004, 3.0, 0.02, 1.5};
   c.weighted_refinement = false;
   c.covariance_model = CovarianceModel::kAngularOnly;
+  c.tracker = {2.5, 7.0, 1.5, 40.0, 25.0, 4, 0.75};
   return c;
 }
 

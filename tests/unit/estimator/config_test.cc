@@ -49,6 +49,9 @@ TEST(EstimatorConfigTest, LoadsYamlAndRejectsBadFields) {
   EXPECT_EQ(field_of("{covariance_model: both}"), "estimator.covariance_model");
   EXPECT_EQ(field_of("{sigma: {attitude: 0.6}}"), "estimator.sigma.attitude");
   EXPECT_EQ(field_of("{min_ray_angle_deg: 91}"), "estimator.min_ray_angle_deg");
+  EXPECT_EQ(field_of("{tracker: {accel_psd: 0}}"), "estimator.tracker.accel_psd");
+  EXPECT_EQ(field_of("{tracker: {max_consecutive_gated: 0}}"),
+            "estimator.tracker.max_consecutive_gated");
   EXPECT_EQ(EnumName(CovarianceModel::kMultiSource), "multi_source");
   EXPECT_EQ(testing::ErrorText([] {
               LoadConfig<EstimatorConfig>(YAML::Load("{sigma: {pixel: -1}}"), "env.estimator");

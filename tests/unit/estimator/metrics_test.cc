@@ -42,6 +42,30 @@ TEST(EstimatorMetricsTest, HandComputedEpisode) {
   EXPECT_DOUBLE_EQ(m2.collisions_pct, 0.0);
 }
 
+TEST(EstimatorMetricsTest, HandComputedTrackerEpisode) {
+  EpisodeAccumulator acc;
+  const bool tri[6] = {false, true, true, false, true, false};
+  const bool track[6] = {false, true, true, true, true, false};
+  const double err[6] = {99, 1, 2, 3, 4, 99};      // 99: no track
+  const double nees[6] = {99, 1, 9, 2, 10, 99};   // bound 7.8: steps 1 and 3 inside
+  for (int k = 0; k < 6; ++k) {
+    acc.Add(tri[k], tri[k], 0.5, 0);
+    acc.AddTrack(track[k], tri[k], err[k], nees[k], 7.8);
+  }
+  const EpisodeMetrics m = acc.EndEpisode();
+  EXPECT_EQ(m.track_steps, 4);
+  EXPECT_DOUBLE_EQ(m.track_valid_pct, 100.0 * 4 / 6);
+  EXPECT_TRUE(m.has_track_rmse);
+  EXPECT_DOUBLE_EQ(m.track_rmse_m, std::sqrt((1.0 + 4.0 + 9.0 + 16.0) / 4.0));
+  EXPECT_TRUE(m.has_track_rmse_tri);
+  EXPECT_DOUBLE_EQ(m.track_rmse_tri_m, std::sqrt((1.0 + 4.0 + 16.0) / 3.0));
+  EXPECT_DOUBLE_EQ(m.track_nees_mean, (1.0 + 9.0 + 2.0 + 10.0) / 4.0);
+  EXPECT_DOUBLE_EQ(m.track_nees_in95_pct, 50.0);
+  EXPECT_DOUBLE_EQ(m.rmse_m, 0.5);  // the paper's metrics are untouched
+  acc.Add(true, true, 1.0, 0);
+  EXPECT_FALSE(acc.EndEpisode().has_track_rmse) << "the accumulator starts over";
+}
+
 TEST(EstimatorMetricsTest, NeverValidEpisodeIsCensored) {
   EpisodeAccumulator acc;
   for (int k = 0; k < 5; ++k) acc.Add(false, k % 2 == 0, 0.0, 0);
@@ -155,7 +179,9 @@ TEST(EstimatorMetricsTest, SummaryJsonNamesTheStatisticsOnce) {
   std::set<std::string> metrics;
   for (const auto& [k, value] : a.items()) metrics.insert(k);
   EXPECT_EQ(metrics, (std::set<std::string>{"episodes", "rmse_m", "tri_valid_pct", "visibility_pct",
-                                            "convergence_steps", "collisions_pct", "track_loss"}));
+                                            "convergence_steps", "collisions_pct", "track_loss",
+                                            "track_valid_pct", "track_rmse_m", "track_rmse_tri_m",
+                                            "track_nees_mean", "track_nees_in95_pct"}));
   EXPECT_EQ(a["episodes"], 1);
   EXPECT_DOUBLE_EQ(a["rmse_m"]["mean"].get<double>(), 3.0);
   EXPECT_EQ(a["rmse_m"]["n"], 1);

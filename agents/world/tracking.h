@@ -1,0 +1,63 @@
+// The estimator's target track at one step, from the records it holds: the same call in the
+// vectorized simulator and in datri-estimator, so that both runtimes hold the same track.
+//
+// Per step: each held record with a detection that is newer than the last one taken from its
+// agent is a measurement at its generation time (the step's time minus the record's AoI),
+// given to the tracker in (time, agent) order; without an active track, the step's valid
+// triangulation starts one at the newest generation time of the records it used, with its
+// covariance widened by the target's possible motion over the records' age spread. Then the
+// track is queried at the step's time, and scored against the truth.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "agents/core/observation.h"
+#include "agents/world/env_config.h"
+#include "agents/world/scoring.h"
+#include "estimator/core/tracker.h"
+
+namespace datri::world {
+
+// 95 % quantile of the chi-square distribution with 3 degrees of freedom: the NEES bound of a
+// consistent position covariance.
+inline constexpr double kNees95Dof3 = 7.814727903251178;
+
+// Measurement outcomes counted over a track's life (for reports and tests).
+struct TrackCounts {
+  std::int64_t applied = 0;
+  std::int64_t too_late = 0;
+  std::int64_t gated = 0;
+  std::int64_t invalid = 0;      // behind the camera, non-finite, a duplicate
+  std::int64_t no_track = 0;     // detections while no track was active
+  std::int64_t initialised = 0;  // tracks started
+  std::int64_t at_start = 0;     // new records that went into a starting triangulation
+};
+
+struct TrackState {
+  estimator::TargetTracker tracker;
+  // Generation time of the newest record taken from each agent (-inf: none yet).
+  std::array<double, agents::kMaxAgents> last_gen_s{};
+  estimator::TrackEstimate estimate;  // at the last step
+  TrackCounts counts;
+
+  explicit TrackState(const EnvConfig& c = EnvConfig());
+  void Reset();
+};
+
+// Feeds the step's new records to the tracker (or starts a track from `score`'s valid
+// triangulation) and queries it at t_s. `held` has C entries, indexed by agent id.
+void TrackHeld(const EnvConfig& c, const agents::HeldRecord* held, double t_s,
+               const EstimatorScore& score, TrackState& s);
+
+// The track's scores at one step against the truth.
+struct TrackScore {
+  bool valid = false;
+  double error_m = 0.0;  // |p_track - p_WT| when valid
+  double nees = 0.0;     // e^T P_pos^-1 e when valid (0 if P_pos is singular)
+};
+TrackScore ScoreTrack(const estimator::TrackEstimate& t, const Eigen::Vector3d& p_WT);
+
+}  // namespace datri::world

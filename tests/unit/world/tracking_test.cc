@@ -1,0 +1,124 @@
+// The estimator's track in the single-world step (world::TrackHeld through World): every new
+// record the estimator holds reaches the tracker exactly once, a track starts at the
+// triangulation that started it, and a save/load round trip continues the track bit for bit.
+#include "agents/world/tracking.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "agents/world/world.h"
+
+namespace datri::world {
+namespace {
+
+EnvConfig EasyFull() {
+  EnvConfig c = WorldPreset("easy");
+  c.curriculum.pinned_level = 1.0;
+  return c;
+}
+
+// Actions that keep the cameras still: the easy world's cameras see the target from the start.
+std::vector<float> Still(const EnvConfig& c) {
+  return std::vector<float>(static_cast<std::size_t>(c.num_agents) * agents::kActionDim, 0.0f);
+}
+
+TEST(TrackHeld, EveryNewRecordReachesTheTrackerOnce) {
+  const EnvConfig c = EasyFull();
+  World w(c);
+  std::vector<float> rewards(c.num_agents);
+  const std::vector<float> actions = Still(c);
+  std::int64_t expected = 0;
+  for (std::uint64_t seed : {3u, 4u}) {
+    w.Reset(seed, {});
+    // Distinct (agent, generation step) of the held records with a detection, counted from the
+    // estimator's held records alone.
+    std::set<std::pair<int, long>> seen;
+    const TrackCounts before = w.track().counts;  // Reset clears them
+    EXPECT_EQ(before.applied, 0);
+    for (int k = 0; k < 200 && w.last_step().end == EndReason::kNone; ++k) {
+      w.Step(actions.data(), rewards.data());
+      for (int i = 0; i < c.num_agents; ++i) {
+        const agents::HeldRecord& h = w.estimator_held(i);
+        if (!h.has_data || h.record.det_valid < 0.5) continue;
+        seen.insert({i, std::lround((w.time_s() - h.aoi_s) / c.dt_s)});
+      }
+    }
+    const TrackCounts& n = w.track().counts;
+    const std::int64_t taken =
+        n.applied + n.too_late + n.gated + n.invalid + n.no_track + n.at_start;
+    EXPECT_EQ(taken, static_cast<std::int64_t>(seen.size())) << "seed " << seed;
+    EXPECT_GE(n.initialised, 1);
+    EXPECT_GT(n.applied, static_cast<std::int64_t>(seen.size()) / 2);
+    expected += static_cast<std::int64_t>(seen.size());
+  }
+  EXPECT_GT(expected, 100);
+}
+
+TEST(TrackHeld, ATrackStartsAtItsTriangulation) {
+  const EnvConfig c = EasyFull();
+  World w(c);
+  std::vector<float> rewards(c.num_agents);
+  const std::vector<float> actions = Still(c);
+  w.Reset(5, {});
+  for (int k = 0; k < 100; ++k) {
+    w.Step(actions.data(), rewards.data());
+    if (!w.track().estimate.valid) {
+      EXPECT_EQ(w.track().counts.initialised, 0);
+      continue;
+    }
+    // Zero initial velocity: the prediction to the step's time leaves the position where the
+    // rays met, and the position covariance holds at least the triangulation's.
+    ASSERT_TRUE(w.estimator_score().estimate.valid);
+    const estimator::TrackEstimate& t = w.track().estimate;
+    EXPECT_EQ(t.p_W, w.estimator_score().estimate.p_WT);
+    EXPECT_EQ(t.v_W, Eigen::Vector3d::Zero());
+    const double track_var = t.cov.topLeftCorner<3, 3>().trace();
+    EXPECT_GE(track_var, w.estimator_score().estimate.cov.trace());
+    EXPECT_EQ(t.applied, 0);
+    return;
+  }
+  FAIL() << "no track in 100 steps of the easy world";
+}
+
+TEST(TrackHeld, SaveAndLoadContinueTheTrackBitForBit) {
+  const EnvConfig c = EasyFull();
+  World a(c), b(c);
+  std::vector<float> rewards(c.num_agents);
+  const std::vector<float> actions = Still(c);
+  a.Reset(6, {});
+  for (int k = 0; k < 60; ++k) a.Step(actions.data(), rewards.data());
+  std::string snapshot;
+  StateWriter out(&snapshot);
+  a.Save(out);
+  StateReader in(snapshot);
+  ASSERT_TRUE(b.Load(in));
+  for (int k = 0; k < 60; ++k) {
+    a.Step(actions.data(), rewards.data());
+    b.Step(actions.data(), rewards.data());
+  }
+  ASSERT_TRUE(a.track().estimate.valid);
+  EXPECT_EQ(a.track().estimate.p_W, b.track().estimate.p_W);
+  EXPECT_EQ(a.track().estimate.cov, b.track().estimate.cov);
+  EXPECT_EQ(a.track().counts.applied, b.track().counts.applied);
+}
+
+TEST(ScoreTrack, NeesIsTheMahalanobisDistanceByHand) {
+  estimator::TrackEstimate t;
+  t.valid = true;
+  t.p_W = {1.0, 2.0, 3.0};
+  t.cov.topLeftCorner<3, 3>() = Eigen::Vector3d(4.0, 1.0, 0.25).asDiagonal();
+  const TrackScore s = ScoreTrack(t, Eigen::Vector3d(0.0, 0.0, 3.5));
+  // e = (1, 2, -0.5): 1/4 + 4/1 + 0.25/0.25 = 5.25.
+  EXPECT_NEAR(s.nees, 5.25, 1e-12);
+  EXPECT_NEAR(s.error_m, std::sqrt(1 + 4 + 0.25), 1e-12);
+  t.valid = false;
+  EXPECT_FALSE(ScoreTrack(t, Eigen::Vector3d::Zero()).valid);
+}
+
+}  // namespace
+}  // namespace datri::world
