@@ -9,6 +9,7 @@
 #include "agents/core/base/rng.h"
 #include "agents/core/base/yaml_config.h"
 #include "agents/core/base/yaml_override.h"
+#include "agents/core/observation.h"
 
 namespace datri::runtime {
 
@@ -78,8 +79,19 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& file) {
 
 Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node root = ReadYamlFile(file);
+  const YAML::Node& sections = root;  // const: a lookup must not add the key
+  if (!sections.IsMap() || (!sections["env"] && !sections["system"]))
+    throw ConfigError(file, "not a scenario: it has neither an `env:` nor a `system:` section");
   ApplyYamlOverrides(root, overrides, SectionsOf<Scenario>());
   return ScenarioFromYaml(root, file);
+}
+
+void CheckSystemAgents(const Scenario& s) {
+  if (s.env.num_agents > agents::kMaxAgents)
+    throw ConfigError("env.num_agents",
+                      "value " + std::to_string(s.env.num_agents) + " above " +
+                          std::to_string(agents::kMaxAgents) +
+                          ", the most agents datri-agent, datri-estimator and datri-target hold");
 }
 
 std::uint64_t EpisodeSeed(std::uint64_t base, std::uint64_t e) {

@@ -2,11 +2,13 @@
 // scenario file of the distributed system: every struct survives the writer -> reader round trip
 // with all fields changed, an out-of-range value names its full dotted path, unknown keys get a
 // suggestion and duplicated keys are rejected. The shipped scenarios read back from their
-// resolved form as the same scenario.
+// resolved form as the same scenario. A file without either section is no scenario, and a whole
+// system runs no more agents than its nodes hold.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "agents/core/base/yaml_config.h"
@@ -192,6 +194,51 @@ TEST(ScenarioFile, SetKeysWithOrWithoutTheirSectionGiveTheSameScenario) {
             "episode_s: is a field of several sections; write system.episode_s or env.episode_s");
   EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(file, {"episods=5"}); }),
             "episods: unknown section or field (did you mean 'episodes'?)");
+}
+
+// A scenario file in a fresh folder (removed at the end of the test).
+class ScenarioFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("datri-scenario-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  std::filesystem::path dir_;
+};
+
+// An empty or comments-only file used to run the whole default scenario.
+TEST_F(ScenarioFileTest, AFileWithoutEnvOrSystemIsRefusedByName) {
+  for (const char* text : {"", "# comments only\n# system: {episodes: 1}\n", "episodes: 3\n"}) {
+    const std::string file = Write("not_a_scenario.yaml", text);
+    SCOPED_TRACE(text);
+    EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(file); }),
+              file + ": not a scenario: it has neither an `env:` nor a `system:` section");
+    // --set cannot stand in for the file's sections.
+    EXPECT_NE(ErrorText([&] { runtime::LoadScenario(file, {"system.episodes=1"}); }), "<no error>");
+  }
+  EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(Write("env.yaml", "env: {world: easy}\n")); }),
+            "<no error>");
+  EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(Write("sys.yaml", "system: {episodes: 1}\n")); }),
+            "<no error>");
+}
+
+// env.num_agents admits world::kMaxScenarioAgents (the channel's load test, bench16.yaml), but
+// datri-agent, datri-estimator and datri-target hold agents::kMaxAgents = 4.
+TEST_F(ScenarioFileTest, AWholeSystemIsLimitedToTheAgentsItsNodesHold) {
+  const runtime::Scenario four = runtime::LoadScenario(Write("a.yaml", "env: {num_agents: 4}\n"));
+  EXPECT_EQ(ErrorText([&] { runtime::CheckSystemAgents(four); }), "<no error>");
+  const runtime::Scenario five = runtime::LoadScenario(Write("b.yaml", "env: {num_agents: 5}\n"));
+  EXPECT_EQ(ErrorText([&] { runtime::CheckSystemAgents(five); }),
+            "env.num_agents: value 5 above 4, the most agents datri-agent, datri-estimator and "
+            "datri-target hold");
 }
 
 }  // namespace
