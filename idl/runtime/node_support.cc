@@ -1,6 +1,7 @@
 #include "agents/core/base/cli.h"
 #include "idl/runtime/node_support.h"
 
+#include <algorithm>
 #include <csignal>
 #include <cmath>
 #include <iostream>
@@ -72,7 +73,7 @@ world::CurriculumLevels PinnedLevels(double level) {
 bus::Episode EpisodeStartMsg(const Scenario& s, std::uint32_t id, std::uint64_t seed,
                              std::uint32_t steps, std::uint64_t seq, double lead_s) {
   bus::Episode ep;
-  ep.header = {0, seq, WallNowNs()};
+  ep.header = {kTargetNodeId, seq, WallNowNs()};
   ep.episode_id = id;
   ep.seed = seed;
   ep.curriculum_level = s.system.curriculum_level;
@@ -221,6 +222,42 @@ bool Finite(const bus::Detection& m) {
          std::isfinite(m.fy) && std::isfinite(m.cx) && std::isfinite(m.cy);
 }
 bool Finite(const bus::TargetState& m) { return AllFinite(m.p_W) && AllFinite(m.v_W); }
+
+bool PlausibleWallStamp(std::int64_t stamp_ns, std::int64_t now_ns) {
+  return stamp_ns <= now_ns || stamp_ns - now_ns <= kFutureStampToleranceNs;
+}
+
+bool PlausibleStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_ns) {
+  if (!s.system.lockstep) return PlausibleWallStamp(gen_ns, now_ns);
+  return gen_ns <= StepNs(s.env, s.env.EpisodeSteps() + kFutureStampSteps);
+}
+
+std::int64_t HeldStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_ns) {
+  return s.system.lockstep ? gen_ns : std::min(gen_ns, now_ns);
+}
+
+bool UnitQuaternion(const bus::AgentState& m) {
+  double n2 = 0.0;
+  for (double x : m.q_WB) n2 += x * x;
+  return std::abs(std::sqrt(n2) - 1.0) <= kQuaternionNormTolerance;
+}
+
+RejectReason Inspect(const Scenario& s, const bus::AgentState& m, std::int64_t now_ns) {
+  if (!Finite(m)) return RejectReason::kNonFinite;
+  if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
+  if (!UnitQuaternion(m)) return RejectReason::kBadQuaternion;
+  return RejectReason::kNone;
+}
+RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t now_ns) {
+  if (!Finite(m)) return RejectReason::kNonFinite;
+  if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
+  return RejectReason::kNone;
+}
+RejectReason Inspect(const Scenario& s, const bus::TargetState& m, std::int64_t now_ns) {
+  if (!Finite(m)) return RejectReason::kNonFinite;
+  if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
+  return RejectReason::kNone;
+}
 
 void AddNodeOptions(CLI::App& app, NodeArgs& args) {
   app.add_option("-c,--config", args.scenario, "scenario YAML file")

@@ -18,6 +18,7 @@
 #include "agents/core/detection.h"
 #include "agents/core/dynamics.h"
 #include "agents/core/record.h"
+#include "idl/runtime/rejections.h"
 #include "idl/runtime/scenario.h"
 #include "idl/bus.h"
 #include "target/core/target_motion.h"
@@ -113,10 +114,45 @@ agents::AgentRecord RecordFromMessages(const bus::AgentState& s, const bus::Dete
 void WriteRecord(const agents::AgentRecord& r, const agents::CameraConfig& camera,
                  bus::AgentState& s, bus::Detection& d);
 
+// ---- Node ids (Header.source_id): agents their agent_id (< 64, the bus's limit), the
+// estimator system.estimator_id ([64, 2^31)), the target this one, above every estimator id, so
+// that only the target's Episode messages carry it.
+inline constexpr std::uint32_t kTargetNodeId = 0x80000000u;
+
 // ---- Input checks (bad messages are rejected and counted by the nodes).
 bool Finite(const bus::AgentState& m);
 bool Finite(const bus::Detection& m);
 bool Finite(const bus::TargetState& m);
+
+// How far a wall-clock stamp may lie beyond the receiver's clock: the offset between hosts
+// (milliseconds under NTP, more for a badly synchronised one). A later stamp cannot have been
+// generated yet; taken, it would make the receiver's AoI negative and outrank every genuine
+// record generated before it (sample-and-hold keeps the newest generation).
+inline constexpr std::int64_t kFutureStampToleranceNs = 2'000'000'000;
+// Lockstep stamps are simulated (StepNs): none of an episode lies beyond its last step by more
+// than this many steps.
+inline constexpr int kFutureStampSteps = 1;
+// A generation stamp that can have been made by now (receiver wall clock now_ns): within
+// kFutureStampToleranceNs of it, or in lockstep within kFutureStampSteps of the episode's span.
+bool PlausibleStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_ns);
+// The same for a stamp on the wall clock in lockstep too (Episode messages).
+bool PlausibleWallStamp(std::int64_t stamp_ns, std::int64_t now_ns);
+
+// |norm(q) - 1| above this is no attitude (every sender writes a normalised quaternion).
+inline constexpr double kQuaternionNormTolerance = 1e-3;
+bool UnitQuaternion(const bus::AgentState& m);
+
+// The generation stamp a receiver holds a record under: on the wall clock no later than its own
+// clock now_ns (a stamp within the tolerance of PlausibleStamp ahead of it is clamped), so that
+// AoI is never negative; lockstep stamps as they are.
+std::int64_t HeldStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_ns);
+
+// Why a received sample cannot be used (kNone: it can), checked in this order: a non-finite
+// value (Finite), a generation stamp from the future (PlausibleStamp), for an AgentState a q_WB
+// that is not a unit quaternion. Ids and episodes are the node's to check.
+RejectReason Inspect(const Scenario& s, const bus::AgentState& m, std::int64_t now_ns);
+RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t now_ns);
+RejectReason Inspect(const Scenario& s, const bus::TargetState& m, std::int64_t now_ns);
 
 // ---- main() support.
 struct NodeArgs {

@@ -40,3 +40,9 @@ add_executable(policy_weights_test policy_weights_test.cc)
 datri_target_defaults(policy_weights_test)
 target_link_libraries(policy_weights_test PRIVATE datri_node_runtime GTest::gtest_main)
 gtest_discover_tests(policy_weights_test PROPERTIES LABELS unit)
+
+# The node runtime's checks of received samples and Episode messages (idl/runtime), by hand.
+add_executable(input_checks_test input_checks_test.cc)
+datri_target_defaults(input_checks_test)
+target_link_libraries(input_checks_test PRIVATE datri_node_runtime GTest::gtest_main)
+gtest_discover_tests(input_checks_test PROPERTIES LABELS unit)
