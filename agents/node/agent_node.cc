@@ -35,7 +35,8 @@ AgentNode::AgentNode(const runtime::Scenario& scenario, bus::Bus& bus, int id)
       raw_det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
       state_pub_(bus.Publisher<bus::AgentState>(bus::kTopicAgentState)),
       det_pub_(bus.Publisher<bus::Detection>(bus::kTopicDetection)),
-      transition_pub_(bus.Publisher<bus::Transition>(bus::kTopicTransition)) {
+      transition_pub_(bus.Publisher<bus::Transition>(bus::kTopicTransition)),
+      episode_gate_(scenario) {
   if (n_ > kMaxAgents)
     throw datri::ConfigError("env.num_agents", "datri-agent supports at most " +
                                                    std::to_string(kMaxAgents) + " agents");
@@ -82,18 +83,34 @@ bool AgentNode::Valid(std::uint32_t agent, std::uint32_t episode) const {
   return in_episode_ && episode == episode_.episode_id && agent < static_cast<std::uint32_t>(n_);
 }
 
+template <class M>
+runtime::RejectReason AgentNode::Malformed(std::uint32_t agent, const M& m) const {
+  if (agent >= static_cast<std::uint32_t>(n_)) return runtime::RejectReason::kBadId;
+  return runtime::Inspect(sc_, m, runtime::WallNowNs());
+}
+
 // Around an episode boundary well-formed messages arrive for the neighbouring episode: the
 // ended one's are still in flight (held by the channel for their latency), and a teammate that
 // started the next one first already publishes it. They are dropped without counting as
 // rejected; everything else that is dropped counts.
-void AgentNode::Drop(std::uint32_t episode, bool well_formed) {
+void AgentNode::Drop(std::uint32_t episode, runtime::RejectReason why) {
   const std::uint32_t cur = episode_.episode_id;
   const bool boundary = episode + 1 == cur || episode == cur + 1 || (!in_episode_ && episode == cur);
-  if (well_formed && boundary) {
+  if (why == runtime::RejectReason::kNone && boundary) {
     ++boundary_;
   } else {
-    ++rejected_;
+    rejected_.Add(why == runtime::RejectReason::kNone ? runtime::RejectReason::kOtherEpisode : why);
   }
+}
+
+bool AgentNode::FollowEpisode(const bus::Episode& ep) {
+  const runtime::RejectReason why = episode_gate_.Check(ep, runtime::WallNowNs());
+  if (why == runtime::RejectReason::kNone) return true;
+  rejected_.Add(why);
+  if (rejected_[why] <= 3)
+    spdlog::warn("agent {}: Episode message refused ({}): episode {} phase {} from node {}", id_,
+                 runtime::RejectReasonName(why), ep.episode_id, ep.phase, ep.header.source_id);
+  return false;
 }
 
 void AgentNode::ApplyWeights() {
@@ -105,7 +122,7 @@ void AgentNode::ApplyWeights() {
   pending_weights_.reset();
   if (c.verdict == runtime::WeightsVerdict::kSame) return;
   if (c.verdict != runtime::WeightsVerdict::kApply) {
-    ++rejected_;
+    rejected_.Add(runtime::RejectReason::kPolicyWeights);
     spdlog::warn("{}; ignored", c.why);
     return;
   }
@@ -114,14 +131,8 @@ void AgentNode::ApplyWeights() {
   spdlog::info("applied policy version {}", policy_file_.policy_version);
 }
 
+// `ep` passed the gate (FollowEpisode): the scenario's agent count, a level in [0, 1].
 void AgentNode::StartEpisode(const bus::Episode& ep) {
-  if (ep.num_agents != static_cast<std::uint32_t>(n_) || !std::isfinite(ep.curriculum_level) ||
-      ep.curriculum_level < 0 || ep.curriculum_level > 1) {
-    ++rejected_;
-    spdlog::warn("episode {} rejected: {} agents, level {}", ep.episode_id, ep.num_agents,
-                 ep.curriculum_level);
-    return;
-  }
   ApplyWeights();
   episode_ = ep;
   in_episode_ = true;
@@ -157,8 +168,9 @@ void AgentNode::StartEpisode(const bus::Episode& ep) {
 
 void AgentNode::TakeRaw(const bus::AgentState& s) {
   if (s.agent_id == static_cast<std::uint32_t>(id_)) return;
-  if (!Valid(s.agent_id, s.episode_id) || !runtime::Finite(s)) {
-    Drop(s.episode_id, s.agent_id < static_cast<std::uint32_t>(n_) && runtime::Finite(s));
+  const runtime::RejectReason why = Malformed(s.agent_id, s);
+  if (why != runtime::RejectReason::kNone || !Valid(s.agent_id, s.episode_id)) {
+    Drop(s.episode_id, why);
     return;
   }
   if (static_cast<std::int32_t>(s.step) < last_step_) return;  // a step already taken
@@ -170,8 +182,9 @@ void AgentNode::TakeRaw(const bus::AgentState& s) {
 
 void AgentNode::TakeRaw(const bus::Detection& d) {
   if (d.agent_id == static_cast<std::uint32_t>(id_)) return;
-  if (!Valid(d.agent_id, d.episode_id) || !runtime::Finite(d)) {
-    Drop(d.episode_id, d.agent_id < static_cast<std::uint32_t>(n_) && runtime::Finite(d));
+  const runtime::RejectReason why = Malformed(d.agent_id, d);
+  if (why != runtime::RejectReason::kNone || !Valid(d.agent_id, d.episode_id)) {
+    Drop(d.episode_id, why);
     return;
   }
   if (!emulated_) pairing_[kNoisy].Add(d);
@@ -189,9 +202,10 @@ void AgentNode::TakeRaw(const bus::Detection& d) {
 
 void AgentNode::TakeLinks(int path) {
   // A link message is well formed when it names a teammate as source and carries its record.
-  auto well_formed = [&](std::uint32_t src, const auto& msg) {
-    return src == msg.agent_id && src != static_cast<std::uint32_t>(id_) &&
-           src < static_cast<std::uint32_t>(n_) && runtime::Finite(msg);
+  auto malformed = [&](std::uint32_t src, const auto& msg) {
+    if (src != msg.agent_id || src == static_cast<std::uint32_t>(id_))
+      return runtime::RejectReason::kBadId;
+    return Malformed(src, msg);
   };
   auto count = [&](std::int64_t release_ns, int topic) {
     if (!sc_.system.lockstep) return;
@@ -199,9 +213,9 @@ void AgentNode::TakeLinks(int path) {
   };
   for (const auto& l : link_state_sub_[path]->Take()) {
     if (l.dst_id != static_cast<std::uint32_t>(id_)) continue;
-    const bool ok = well_formed(l.src_id, l.state);
-    if (!ok || !Valid(l.src_id, l.state.episode_id)) {
-      Drop(l.state.episode_id, ok);
+    const runtime::RejectReason why = malformed(l.src_id, l.state);
+    if (why != runtime::RejectReason::kNone || !Valid(l.src_id, l.state.episode_id)) {
+      Drop(l.state.episode_id, why);
       continue;
     }
     count(l.release_time_ns, 2 * path);
@@ -209,9 +223,9 @@ void AgentNode::TakeLinks(int path) {
   }
   for (const auto& l : link_det_sub_[path]->Take()) {
     if (l.dst_id != static_cast<std::uint32_t>(id_)) continue;
-    const bool ok = well_formed(l.src_id, l.detection);
-    if (!ok || !Valid(l.src_id, l.detection.episode_id)) {
-      Drop(l.detection.episode_id, ok);
+    const runtime::RejectReason why = malformed(l.src_id, l.detection);
+    if (why != runtime::RejectReason::kNone || !Valid(l.src_id, l.detection.episode_id)) {
+      Drop(l.detection.episode_id, why);
       continue;
     }
     count(l.release_time_ns, 2 * path + 1);
@@ -221,7 +235,7 @@ void AgentNode::TakeLinks(int path) {
 
 void AgentNode::Accept(int path, const bus::AgentState& s, const bus::Detection& d) {
   const AgentRecord r = runtime::RecordFromMessages(s, d);
-  const std::int64_t gen = s.header.gen_time_ns;
+  const std::int64_t gen = runtime::HeldStamp(sc_, s.header.gen_time_ns, runtime::WallNowNs());
   auto hold = [&](int p, const AgentRecord& rec) {
     Held& h = held_[static_cast<std::size_t>(p)][s.agent_id];
     if (h.has && gen < h.gen_ns) return;  // sample-and-hold keeps the newest generation
@@ -459,8 +473,12 @@ int AgentNode::Run() {
     // Steps first: an episode's end is announced after its last step, which must be taken.
     if (in_episode_) {
       for (const auto& ts : target_sub_.Take()) {
-        if (ts.episode_id != episode_.episode_id || !runtime::Finite(ts) || ts.step > episode_.steps) {
-          Drop(ts.episode_id, runtime::Finite(ts));
+        runtime::RejectReason why = runtime::Inspect(sc_, ts, runtime::WallNowNs());
+        if (why == runtime::RejectReason::kNone && ts.episode_id == episode_.episode_id &&
+            ts.step > episode_.steps)
+          why = runtime::RejectReason::kBadStep;
+        if (why != runtime::RejectReason::kNone || ts.episode_id != episode_.episode_id) {
+          Drop(ts.episode_id, why);
           continue;
         }
         StepTo(ts);
@@ -480,6 +498,7 @@ int AgentNode::Run() {
       target_sub_.Take();
     }
     for (const auto& ep : episode_sub_.Take()) {
+      if (!FollowEpisode(ep)) continue;
       if (ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart)) {
         if (in_episode_ && ep.episode_id == episode_.episode_id) {
           // The master moved the start (late readiness): follow it before the first step.
@@ -493,9 +512,11 @@ int AgentNode::Run() {
       } else if (in_episode_ && ep.episode_id == episode_.episode_id) {
         in_episode_ = false;
         episodes_done_ = static_cast<int>(ep.episode_id) + 1;
-        spdlog::info("agent {}: episode {} ended ({} steps); rejected inputs so far {} "
-                     "(dropped at episode boundaries: {})", id_, ep.episode_id, ep.steps,
-                     rejected_, boundary_);
+        spdlog::info(
+            "agent {}: episode {} ended ({} steps); rejected inputs so far {}{} "
+            "(dropped at episode boundaries: {})",
+            id_, ep.episode_id, ep.steps, rejected_.total(),
+            rejected_.total() ? " [" + rejected_.Summary() + "]" : std::string(), boundary_);
         if (episodes_done_ >= sc_.system.episodes) {
           // Lockstep: the last transitions are reliable samples that the trace still has to
           // read; a writer destroyed before delivery would drop them.

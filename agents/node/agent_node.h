@@ -55,6 +55,7 @@
 #include "agents/core/policy_file.h"
 #include "agents/world/perception.h"
 #include "agents/world/step_rules.h"
+#include "idl/runtime/episode_gate.h"
 #include "idl/runtime/node_support.h"
 #include "idl/runtime/pairing.h"
 
@@ -65,7 +66,8 @@ class AgentNode {
   AgentNode(const runtime::Scenario& scenario, bus::Bus& bus, int id);
   int Run();
 
-  std::uint64_t rejected() const { return rejected_; }
+  // Inputs refused so far, by reason.
+  const runtime::RejectCounts& rejections() const { return rejected_; }
 
  private:
   // A teammate's record held on one path, with what its AoI needs.
@@ -98,7 +100,13 @@ class AgentNode {
                          bool truncated);
   void ApplyWeights();
   bool Valid(std::uint32_t agent, std::uint32_t episode) const;
-  void Drop(std::uint32_t episode, bool well_formed);
+  // Why a teammate's sample (sent by `agent`) is malformed; kNone when it is well formed.
+  template <class M>
+  runtime::RejectReason Malformed(std::uint32_t agent, const M& m) const;
+  // Drops a sample of `episode`, malformed for `why` (kNone: well formed).
+  void Drop(std::uint32_t episode, runtime::RejectReason why);
+  // False (and counted) for an Episode message the gate refuses.
+  bool FollowEpisode(const bus::Episode& ep);
 
   const runtime::Scenario& sc_;
   const int id_;
@@ -152,7 +160,8 @@ class AgentNode {
   std::vector<float> frame_, obs_, prev_obs_;
   std::vector<float> gstate_, prev_gstate_;  // critic input s_k, s_{k-1} (online training)
   std::uint64_t state_seq_ = 0, det_seq_ = 0, tr_seq_ = 0;
-  std::uint64_t rejected_ = 0;
+  runtime::EpisodeGate episode_gate_;
+  runtime::RejectCounts rejected_;
   std::uint64_t boundary_ = 0;  // well-formed messages of the neighbouring episode (dropped,
                                 // not counted as rejected)
   int episodes_done_ = 0;

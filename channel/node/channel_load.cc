@@ -139,7 +139,7 @@ int RunLoad(const datri::runtime::Scenario& sc, bus::Bus& bus, const LoadArgs& a
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     bus::Episode end = ep;
-    end.header = {0, seq++, datri::runtime::WallNowNs()};
+    end.header = {datri::runtime::kTargetNodeId, seq++, datri::runtime::WallNowNs()};
     end.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kEnd);
     episode_pub.Publish(end);
     std::this_thread::sleep_for(std::chrono::milliseconds(400));

@@ -49,7 +49,8 @@ ChannelNode::ChannelNode(const runtime::Scenario& scenario, bus::Bus& bus)
       link_det_pub_(bus.Publisher<bus::LinkDetection>(bus::kTopicLinkDetection)),
       clean_det_pub_(bus.Publisher<bus::LinkDetection>(bus::kTopicLinkCleanDetection)),
       stats_pub_(bus.Publisher<bus::ChannelStats>(bus::kTopicChannelStats)),
-      step_done_pub_(bus.Publisher<bus::StepDone>(bus::kTopicStepDone)) {
+      step_done_pub_(bus.Publisher<bus::StepDone>(bus::kTopicStepDone)),
+      episode_gate_(scenario) {
   if (sc_.system.network != runtime::Network::kEmulated)
     throw ConfigError("system.network", "datri-channel runs only with network: emulated");
   for (int src = 0; src < n_; ++src) {
@@ -105,12 +106,20 @@ void ChannelNode::EndEpisode() {
 }
 
 void ChannelNode::TakeInputs() {
-  auto ok = [&](std::uint32_t agent, std::uint32_t episode, bool finite) {
-    if (in_episode_ && episode == episode_.episode_id && agent < static_cast<std::uint32_t>(n_) &&
-        finite)
-      return true;
+  const std::int64_t now_ns = runtime::WallNowNs();
+  // A malformed sample is counted whatever its episode; a well-formed one of another episode
+  // only when that is not a neighbour of the current one (in flight across the boundary).
+  auto ok = [&](std::uint32_t agent, std::uint32_t episode, const auto& m) {
+    runtime::RejectReason why = runtime::Inspect(sc_, m, now_ns);
+    if (why == runtime::RejectReason::kNone && agent >= static_cast<std::uint32_t>(n_))
+      why = runtime::RejectReason::kBadId;
+    if (why != runtime::RejectReason::kNone) {
+      rejected_.Add(why);
+      return false;
+    }
+    if (in_episode_ && episode == episode_.episode_id) return true;
     if (in_episode_ && episode + 1 != episode_.episode_id && episode != episode_.episode_id + 1)
-      ++rejected_;
+      rejected_.Add(runtime::RejectReason::kOtherEpisode);
     return false;
   };
   // Lockstep: a record of an episode whose start has not been read yet is kept for it
@@ -121,17 +130,18 @@ void ChannelNode::TakeInputs() {
   std::vector<bus::AgentState> states = state_sub_.Take();
   runtime::SortEarly(sc_.system.lockstep, window, states, early_states_, episode_of);
   for (const auto& s : states)
-    if (ok(s.agent_id, s.episode_id, runtime::Finite(s))) pairing_.Add(s);
+    if (ok(s.agent_id, s.episode_id, s)) pairing_.Add(s);
   std::vector<bus::Detection> dets = det_sub_.Take();
   runtime::SortEarly(sc_.system.lockstep, window, dets, early_dets_, episode_of);
   for (const auto& d : dets)
-    if (ok(d.agent_id, d.episode_id, runtime::Finite(d))) pairing_.Add(d);
+    if (ok(d.agent_id, d.episode_id, d)) pairing_.Add(d);
   const bool lockstep = sc_.system.lockstep;
   pairing_.Drain([&](const bus::AgentState& s, const bus::Detection& d) {
     if (lockstep) {
       if (s.step >= next_step_) steps_[s.step].emplace_back(s, d);
     } else {
-      Offer(s, d, clock_.Now(), clock_.Sim(s.header.gen_time_ns));
+      const std::int64_t now = runtime::WallNowNs();
+      Offer(s, d, clock_.Sim(now), clock_.Sim(runtime::HeldStamp(sc_, s.header.gen_time_ns, now)));
     }
   });
 }
@@ -233,7 +243,8 @@ void ChannelNode::WriteReport() const {
                                 {"p99", Pct(added_latency_ns_, 99) * 1e-6},
                                 {"n", added_latency_ns_.size()}};
   j["time_scale"] = sc_.system.time_scale;
-  j["rejected_inputs"] = rejected_;
+  j["rejected_inputs"] = rejected_.total();
+  j["rejected_inputs_by_reason"] = rejected_.ByName();
   for (const Link& l : links_) {
     StreamCounters c = l.total;
     AddCounters(c, l.stream->counters());
@@ -274,6 +285,15 @@ int ChannelNode::Run() {
   while (!runtime::StopRequested()) {
     bool done = false;
     for (const auto& ep : episode_sub_.Take()) {
+      if (const auto why = episode_gate_.Check(ep, runtime::WallNowNs());
+          why != runtime::RejectReason::kNone) {
+        rejected_.Add(why);
+        if (rejected_[why] <= 3)
+          spdlog::warn("channel: Episode message refused ({}): episode {} phase {} from node {}",
+                       runtime::RejectReasonName(why), ep.episode_id, ep.phase,
+                       ep.header.source_id);
+        continue;
+      }
       if (ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart)) {
         if (in_episode_ && ep.episode_id == episode_.episode_id) {
           clock_.start_ns = episode_.start_time_ns = ep.start_time_ns;  // moved start
@@ -320,9 +340,11 @@ int ChannelNode::Run() {
   // Lockstep: the last step's releases and StepDone are reliable samples the estimator still
   // has to receive before the writers go.
   if (sc_.system.lockstep) std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  spdlog::info("channel: added latency p50 {:.3f} ms p99 {:.3f} ms (wall, {} releases); {} rejected",
-               Pct(added_latency_ns_, 50) * 1e-6, Pct(added_latency_ns_, 99) * 1e-6,
-               added_latency_ns_.size(), rejected_);
+  spdlog::info(
+      "channel: added latency p50 {:.3f} ms p99 {:.3f} ms (wall, {} releases); {} rejected{}",
+      Pct(added_latency_ns_, 50) * 1e-6, Pct(added_latency_ns_, 99) * 1e-6,
+      added_latency_ns_.size(), rejected_.total(),
+      rejected_.total() ? " (" + rejected_.Summary() + ")" : std::string());
   return code;
 }
 

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "agents/world/perception.h"
+#include "idl/runtime/episode_gate.h"
 #include "idl/runtime/node_support.h"
 #include "idl/runtime/pairing.h"
 
@@ -94,7 +95,9 @@ class ChannelNode {
   std::optional<std::uint32_t> end_after_step_;  // lockstep: the ended episode's last step
   std::map<std::uint32_t, std::uint32_t> released_;  // receiver -> packets released this step
   std::vector<double> added_latency_ns_;
-  std::uint64_t rejected_ = 0, stats_seq_ = 0;
+  runtime::EpisodeGate episode_gate_;
+  runtime::RejectCounts rejected_;
+  std::uint64_t stats_seq_ = 0;
   int episodes_done_ = 0;
 };
 

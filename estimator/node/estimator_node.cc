@@ -27,7 +27,8 @@ EstimatorNode::EstimatorNode(const runtime::Scenario& scenario, bus::Bus& bus)
       episode_sub_(bus.Subscriber<bus::Episode>(bus::kTopicEpisode)),
       target_sub_(bus.Subscriber<bus::TargetState>(bus::kTopicTargetState)),
       state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
-      estimate_pub_(bus.Publisher<bus::TargetEstimate>(bus::kTopicTargetEstimate)) {
+      estimate_pub_(bus.Publisher<bus::TargetEstimate>(bus::kTopicTargetEstimate)),
+      episode_gate_(scenario) {
   if (n_ > agents::kMaxAgents)
     throw ConfigError("env.num_agents", "datri-estimator supports at most " +
                                             std::to_string(agents::kMaxAgents) + " agents");
@@ -52,16 +53,33 @@ void EstimatorNode::StartEpisode(const bus::Episode& ep) {
   acc_ = EpisodeAccumulator{};
 }
 
+void EstimatorNode::Reject(runtime::RejectReason why) {
+  ++rejected_;
+  rejected_by_.Add(why);
+}
+
 void EstimatorNode::TakeInputs() {
   const std::uint32_t ep = episode_.episode_id;
-  auto bad = [&](std::uint32_t episode) {
-    if (in_episode_ && episode + 1 != ep && episode != ep && episode != ep + 1) ++rejected_;
+  const std::int64_t now_ns = runtime::WallNowNs();
+  // A malformed input is counted in any episode; a well-formed one of an episode that is neither
+  // the current one nor a neighbour (in flight across the boundary) too.
+  auto bad = [&](std::uint32_t episode, runtime::RejectReason why) {
+    if (why != runtime::RejectReason::kNone)
+      Reject(why);
+    else if (in_episode_ && episode + 1 != ep && episode != ep && episode != ep + 1)
+      Reject(runtime::RejectReason::kOtherEpisode);
+  };
+  // Why a sample sent by `agent` is malformed (kNone: well formed).
+  auto malformed = [&](std::uint32_t agent, const auto& m) {
+    if (agent >= static_cast<std::uint32_t>(n_)) return runtime::RejectReason::kBadId;
+    return runtime::Inspect(sc_, m, now_ns);
   };
   std::vector<bus::TargetState> truth = target_sub_.Take();
   SortEarly(truth, early_truth_, [](const bus::TargetState& m) { return m.episode_id; });
   for (const auto& t : truth) {
-    if (!in_episode_ || t.episode_id != ep || !runtime::Finite(t)) {
-      bad(t.episode_id);
+    const runtime::RejectReason why = runtime::Inspect(sc_, t, now_ns);
+    if (why != runtime::RejectReason::kNone || !in_episode_ || t.episode_id != ep) {
+      bad(t.episode_id, why);
       continue;
     }
     if (t.step < next_step_ || t.step > episode_.steps) continue;
@@ -73,9 +91,9 @@ void EstimatorNode::TakeInputs() {
   std::vector<bus::AgentState> states = state_sub_.Take();
   SortEarly(states, early_states_, [](const bus::AgentState& m) { return m.episode_id; });
   for (const auto& a : states) {
-    if (!in_episode_ || a.episode_id != ep || a.agent_id >= static_cast<std::uint32_t>(n_) ||
-        !runtime::Finite(a)) {
-      bad(a.episode_id);
+    const runtime::RejectReason why = malformed(a.agent_id, a);
+    if (why != runtime::RejectReason::kNone || !in_episode_ || a.episode_id != ep) {
+      bad(a.episode_id, why);
       continue;
     }
     if (direct) pairing_.Add(a);
@@ -92,9 +110,9 @@ void EstimatorNode::TakeInputs() {
     std::vector<bus::Detection> dets = det_sub_->Take();
     SortEarly(dets, early_dets_, [](const bus::Detection& m) { return m.episode_id; });
     for (const auto& d : dets) {
-      if (!in_episode_ || d.episode_id != ep || d.agent_id >= static_cast<std::uint32_t>(n_) ||
-          !runtime::Finite(d)) {
-        bad(d.episode_id);
+      const runtime::RejectReason why = malformed(d.agent_id, d);
+      if (why != runtime::RejectReason::kNone || !in_episode_ || d.episode_id != ep) {
+        bad(d.episode_id, why);
         continue;
       }
       pairing_.Add(d);
@@ -109,9 +127,10 @@ void EstimatorNode::TakeInputs() {
     SortEarly(ls, early_link_states_, [](const bus::LinkAgentState& m) { return m.state.episode_id; });
     for (const auto& l : ls) {
       if (l.dst_id != me) continue;
-      if (!in_episode_ || l.state.episode_id != ep || l.src_id >= static_cast<std::uint32_t>(n_) ||
-          l.src_id != l.state.agent_id || !runtime::Finite(l.state)) {
-        bad(l.state.episode_id);
+      const runtime::RejectReason why = l.src_id != l.state.agent_id ? runtime::RejectReason::kBadId
+                                                                     : malformed(l.src_id, l.state);
+      if (why != runtime::RejectReason::kNone || !in_episode_ || l.state.episode_id != ep) {
+        bad(l.state.episode_id, why);
         continue;
       }
       count(l.release_time_ns, 0);
@@ -121,9 +140,11 @@ void EstimatorNode::TakeInputs() {
     SortEarly(ld, early_link_dets_, [](const bus::LinkDetection& m) { return m.detection.episode_id; });
     for (const auto& l : ld) {
       if (l.dst_id != me) continue;
-      if (!in_episode_ || l.detection.episode_id != ep || l.src_id >= static_cast<std::uint32_t>(n_) ||
-          l.src_id != l.detection.agent_id || !runtime::Finite(l.detection)) {
-        bad(l.detection.episode_id);
+      const runtime::RejectReason why = l.src_id != l.detection.agent_id
+                                            ? runtime::RejectReason::kBadId
+                                            : malformed(l.src_id, l.detection);
+      if (why != runtime::RejectReason::kNone || !in_episode_ || l.detection.episode_id != ep) {
+        bad(l.detection.episode_id, why);
         continue;
       }
       count(l.release_time_ns, 1);
@@ -149,7 +170,7 @@ void EstimatorNode::Accept(const bus::AgentState& s, const bus::Detection& d) {
                            episode_.seed, static_cast<int>(s.agent_id), static_cast<int>(s.step),
                            pose_noise_[s.agent_id]);
   Held& h = held_[s.agent_id];
-  const std::int64_t gen = s.header.gen_time_ns;
+  const std::int64_t gen = runtime::HeldStamp(sc_, s.header.gen_time_ns, runtime::WallNowNs());
   if (!h.has || gen >= h.gen_ns) h = {r, true, gen, s.step};
 }
 
@@ -256,6 +277,13 @@ void EstimatorNode::FinishEpisode(std::uint32_t steps) {
   next_episode_id_ = episode_.episode_id + 1;
 }
 
+std::map<std::string, std::uint64_t> EstimatorNode::RejectedByReason() const {
+  // ScoreReady counts in rejected_ alone the steps whose truth never came.
+  std::map<std::string, std::uint64_t> m = rejected_by_.ByName();
+  if (rejected_ > rejected_by_.total()) m["missing_truth"] = rejected_ - rejected_by_.total();
+  return m;
+}
+
 void EstimatorNode::WriteMetrics() const {
   nlohmann::json j;
   j["episodes"] = nlohmann::json::array();
@@ -272,6 +300,7 @@ void EstimatorNode::WriteMetrics() const {
   j["aggregate"] = AggregateJson(agg_.Summarize(kSummaryLoPct, kSummaryHiPct));
   AddBuildInfo(j);
   j["rejected_inputs"] = rejected_;
+  j["rejected_inputs_by_reason"] = RejectedByReason();
   j["env"] = world::SummarizeEnvConfig(sc_.env);
   std::filesystem::create_directories(sc_.system.output);
   std::ofstream(std::filesystem::path(sc_.system.output) / "metrics.json") << j.dump(2) << "\n";
@@ -291,6 +320,15 @@ int EstimatorNode::Run() {
   while (!runtime::StopRequested()) {
     bool done = false;
     for (const auto& ep : episode_sub_.Take()) {
+      if (const auto why = episode_gate_.Check(ep, runtime::WallNowNs());
+          why != runtime::RejectReason::kNone) {
+        Reject(why);
+        if (rejected_by_[why] <= 3)
+          spdlog::warn("estimator: Episode message refused ({}): episode {} phase {} from node {}",
+                       runtime::RejectReasonName(why), ep.episode_id, ep.phase,
+                       ep.header.source_id);
+        continue;
+      }
       if (ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart)) {
         if ((in_episode_ && ep.episode_id == episode_.episode_id) ||
             static_cast<int>(ep.episode_id) < episodes_done_)
@@ -321,7 +359,9 @@ int EstimatorNode::Run() {
   WriteMetrics();
   // Lockstep: let the last reliable estimates reach their readers before the writer goes.
   if (sc_.system.lockstep) std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  if (rejected_ > 0) spdlog::warn("estimator: {} inputs rejected", rejected_);
+  if (rejected_ > 0)
+    spdlog::warn("estimator: {} inputs rejected ({})", rejected_,
+                 nlohmann::json(RejectedByReason()).dump());
   return code;
 }
 

@@ -25,11 +25,13 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "agents/core/observation.h"
 #include "agents/core/record.h"
 #include "agents/world/sensor_processes.h"
+#include "idl/runtime/episode_gate.h"
 #include "idl/runtime/node_support.h"
 #include "idl/runtime/early_inputs.h"
 #include "idl/runtime/pairing.h"
@@ -70,9 +72,13 @@ class EstimatorNode {
                        fresh, early, episode_of);
   }
   void Accept(const bus::AgentState& s, const bus::Detection& d);
+  // Counts a refused input under `why` (and in the total).
+  void Reject(runtime::RejectReason why);
   bool LockstepComplete(std::uint32_t step) const;
   void Score(std::uint32_t step, StepTruth& s);
   void ScoreReady(bool force_all, std::uint32_t up_to);
+  // rejected_ by reason name (metrics.json, rejected_inputs_by_reason).
+  std::map<std::string, std::uint64_t> RejectedByReason() const;
   void WriteMetrics() const;
 
   const runtime::Scenario& sc_;
@@ -105,7 +111,9 @@ class EstimatorNode {
   EpisodeAccumulator acc_;
   MetricsAggregator agg_;
   std::vector<std::uint32_t> episode_ids_;
+  runtime::EpisodeGate episode_gate_;
   std::uint64_t seq_ = 0, rejected_ = 0;
+  runtime::RejectCounts rejected_by_;  // the inputs of rejected_ refused in TakeInputs and Run
   int episodes_done_ = 0;
 };
 

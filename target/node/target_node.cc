@@ -18,6 +18,7 @@ TargetNode::TargetNode(const runtime::Scenario& scenario, bus::Bus& bus)
       agent_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
       det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
       stats_sub_(bus.Subscriber<bus::ChannelStats>(bus::kTopicChannelStats)) {
+  runtime::CheckSystemAgents(sc_);  // Poll holds the agents in arrays of agents::kMaxAgents
   if (sc_.system.lockstep) {
     estimate_sub_.emplace(bus.Subscriber<bus::TargetEstimate>(bus::kTopicTargetEstimate));
     observer_sub_.emplace(bus.Subscriber<bus::ObserverReady>(bus::kTopicObserverReady));
@@ -35,12 +36,23 @@ std::uint32_t TargetNode::Poll(std::uint32_t episode) {
     }
     return s;
   };
-  for (const auto& m : agent_sub_.Take()) {
-    if (m.episode_id != episode || m.agent_id >= static_cast<std::uint32_t>(n) || !runtime::Finite(m)) {
-      if (m.episode_id != episode && m.episode_id + 1 == episode) continue;  // late, harmless
-      ++rejected_;
-      continue;
+  const std::int64_t now_ns = runtime::WallNowNs();
+  // True when a sample of `agent` is taken; a refused one is counted, unless it is a well-formed
+  // one of the previous episode (late, harmless).
+  auto take = [&](std::uint32_t agent, std::uint32_t of_episode, const auto& m) {
+    const runtime::RejectReason why = agent >= static_cast<std::uint32_t>(n)
+                                          ? runtime::RejectReason::kBadId
+                                          : runtime::Inspect(sc_, m, now_ns);
+    if (why != runtime::RejectReason::kNone) {
+      rejected_.Add(why);
+      return false;
     }
+    if (of_episode == episode) return true;
+    if (of_episode + 1 != episode) rejected_.Add(runtime::RejectReason::kOtherEpisode);
+    return false;
+  };
+  for (const auto& m : agent_sub_.Take()) {
+    if (!take(m.agent_id, m.episode_id, m)) continue;
     ready_[m.agent_id] = true;
     if (m.step < next_check_) continue;
     StepTruth& s = slot(m.step);
@@ -48,19 +60,20 @@ std::uint32_t TargetNode::Poll(std::uint32_t episode) {
     s.p[m.agent_id] = {m.p_W[0], m.p_W[1], m.p_W[2]};
   }
   for (const auto& d : det_sub_.Take()) {
-    if (d.episode_id != episode || d.agent_id >= static_cast<std::uint32_t>(n) || !runtime::Finite(d)) {
-      if (d.episode_id + 1 == episode) continue;
-      ++rejected_;
-      continue;
-    }
+    if (!take(d.agent_id, d.episode_id, d)) continue;
     if (d.step < next_check_) continue;
     StepTruth& s = slot(d.step);
     s.have[d.agent_id] |= 2;
     s.det[d.agent_id] = d.valid;
   }
   if (estimate_sub_)
-    for (const auto& e : estimate_sub_->Take())
+    for (const auto& e : estimate_sub_->Take()) {
+      if (!runtime::PlausibleStamp(sc_, e.header.gen_time_ns, now_ns)) {
+        rejected_.Add(runtime::RejectReason::kFutureStamp);
+        continue;
+      }
       if (e.episode_id == episode) estimated_ = std::max<std::int64_t>(estimated_, e.step);
+    }
   while (true) {
     auto it = steps_.find(next_check_);
     if (it == steps_.end()) return 0;
@@ -156,7 +169,7 @@ int TargetNode::Run() {
       spdlog::warn("episode {}: not every agent reported ready within {} s", id, sc_.system.settle_s);
     if (!lockstep && runtime::WallNowNs() > ep.start_time_ns - static_cast<std::int64_t>(0.05e9)) {
       // Readiness came late: move the start (same episode id, receivers follow it).
-      ep.header = {0, seq_++, runtime::WallNowNs()};
+      ep.header = {runtime::kTargetNodeId, seq_++, runtime::WallNowNs()};
       ep.start_time_ns = ep.header.gen_time_ns + static_cast<std::int64_t>(0.2e9);
       episode_pub_.Publish(ep);
     }
@@ -172,7 +185,7 @@ int TargetNode::Run() {
         return 130;
       if (runtime::StopRequested()) return 130;
       bus::TargetState ts;
-      ts.header = {0, seq_++, runtime::StampNs(sc_, k)};
+      ts.header = {runtime::kTargetNodeId, seq_++, runtime::StampNs(sc_, k)};
       ts.episode_id = id;
       ts.step = k;
       for (int c = 0; c < 3; ++c) {
@@ -200,7 +213,7 @@ int TargetNode::Run() {
       }
     }
     bus::Episode end = ep;
-    end.header = {0, seq_++, runtime::WallNowNs()};
+    end.header = {runtime::kTargetNodeId, seq_++, runtime::WallNowNs()};
     end.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kEnd);
     end.steps = ended;
     episode_pub_.Publish(end);
@@ -208,7 +221,8 @@ int TargetNode::Run() {
                  ended < steps ? " (terminated)" : "");
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
   }
-  if (rejected_ > 0) spdlog::warn("rejected {} bad input messages", rejected_);
+  if (rejected_.total() > 0)
+    spdlog::warn("rejected {} bad input messages ({})", rejected_.total(), rejected_.Summary());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   return 0;
 }

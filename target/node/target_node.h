@@ -33,7 +33,8 @@ class TargetNode {
   TargetNode(const runtime::Scenario& scenario, bus::Bus& bus);
   // Runs every episode; returns the exit code.
   int Run();
-  std::uint64_t rejected() const { return rejected_; }
+  // Inputs refused so far, by reason.
+  const runtime::RejectCounts& rejections() const { return rejected_; }
 
  private:
   bool WaitReady(std::uint32_t episode, double timeout_s);
@@ -52,7 +53,7 @@ class TargetNode {
   std::optional<bus::TopicSubscriber<bus::ObserverReady>> observer_sub_;  // lockstep
   std::int64_t estimated_ = -1;  // lockstep: newest step the estimator scored
   std::uint64_t seq_ = 0;
-  std::uint64_t rejected_ = 0;
+  runtime::RejectCounts rejected_;
   // Per episode bookkeeping for terminations.
   struct StepTruth {
     std::vector<int> have;  // per agent: state seen (bit 1), detection seen (bit 2)

@@ -72,13 +72,27 @@ if(DATRI_WITH_FASTDDS AND EXISTS ${PROJECT_SOURCE_DIR}/trainer/policies/noisy.po
   set_tests_properties(integration_agent_policy_layout PROPERTIES LABELS integration TIMEOUT 60)
 endif()
 
+add_library(datri_integration_support STATIC launch_support.cc)
+datri_target_defaults(datri_integration_support)
+target_link_libraries(datri_integration_support PUBLIC nlohmann_json::nlohmann_json)
+
+# Forged messages (future stamps, zero quaternions, foreign and out-of-sequence Episode messages)
+# against every node of a step-locked run on the in-process bus: counted per reason, the metrics
+# those of a clean run. In-process domains 160 and 161.
+add_executable(integration_rogue_input_test rogue_input_test.cc)
+datri_target_defaults(integration_rogue_input_test)
+target_link_libraries(integration_rogue_input_test PRIVATE datri_integration_support datri_agent_node
+                                                           datri_target_node datri_estimator_node
+                                                           datri_channel_node GTest::gtest_main)
+target_compile_definitions(integration_rogue_input_test PRIVATE
+                           DATRI_SMOKE_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/smoke.yaml")
+add_test(NAME integration_rogue_input COMMAND integration_rogue_input_test)
+set_tests_properties(integration_rogue_input PROPERTIES LABELS integration TIMEOUT 120)
+
 # C++ integration tests: the distributed run against the vectorized environment (estimator
 # metrics) and against an independent Monte Carlo of the channel (AoI, latency). Wall-clock
 # sensitive: run alone (RUN_SERIAL). DDS domains 146 and 147.
 if(DATRI_WITH_FASTDDS AND TARGET datri_env)
-  add_library(datri_integration_support STATIC launch_support.cc)
-  datri_target_defaults(datri_integration_support)
-  target_link_libraries(datri_integration_support PUBLIC nlohmann_json::nlohmann_json)
   set(_default_scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/default.yaml)
   foreach(_t consistency aoi)
     add_executable(integration_${_t}_test ${_t}_test.cc)

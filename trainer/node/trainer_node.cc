@@ -102,28 +102,39 @@ TrainerNode::TrainerNode(const runtime::Scenario& scenario, const TrainerNodeOpt
 
 void TrainerNode::ExportInitial(const std::string& path) const { trainer_->ExportPolicy(path); }
 
-bool TrainerNode::Check(const bus::Transition& t) {
+bool TrainerNode::Check(const bus::Transition& t, std::int64_t now_ns) {
+  using runtime::RejectReason;
   const std::size_t S = static_cast<std::size_t>(state_dim_);
   const char* why = nullptr;
+  RejectReason reason = RejectReason::kNone;
+  auto refuse = [&](RejectReason r, const char* text) {
+    reason = r;
+    why = text;
+  };
   // PPO's ratio needs the behaviour policy's log-probability of the action, and the version that
   // produced it must be one this trainer published: anything else cannot be trained on.
-  const bool no_log_prob = std::isnan(t.log_prob);
-  if (no_log_prob) why = "no log-probability (the action was not sampled from a policy)";
+  if (std::isnan(t.log_prob))
+    refuse(RejectReason::kNoLogProb,
+           "no log-probability (the action was not sampled from a policy)");
   else if (t.policy_version > static_cast<std::uint64_t>(trainer_->num_updates()))
-    why = "policy version newer than any this trainer published";
-  else if (t.agent_id >= static_cast<std::uint32_t>(n_)) why = "unknown agent";
-  else if (t.obs.size() != static_cast<std::size_t>(obs_dim_)) why = "observation size";
+    refuse(RejectReason::kUnknownVersion, "policy version newer than any this trainer published");
+  else if (t.agent_id >= static_cast<std::uint32_t>(n_))
+    refuse(RejectReason::kBadId, "unknown agent");
+  else if (t.obs.size() != static_cast<std::size_t>(obs_dim_))
+    refuse(RejectReason::kBadSize, "observation size");
   else if (t.global_state.size() != S && !(t.truncated && t.global_state.size() == 2 * S))
-    why = "global_state size";
+    refuse(RejectReason::kBadSize, "global_state size");
   else if (!AllFinite(t.obs) || !AllFinite(t.global_state) || !std::isfinite(t.log_prob) ||
            !std::isfinite(t.reward))
-    why = "non-finite value";
+    refuse(RejectReason::kNonFinite, "non-finite value");
   else if (std::any_of(t.action.begin(), t.action.end(),
                        [](float a) { return !(std::abs(a) <= 1.0f + 1e-6f); }))
-    why = "action outside [-1, 1]";
+    refuse(RejectReason::kActionRange, "action outside [-1, 1]");
+  else if (!runtime::PlausibleStamp(sc_, t.header.gen_time_ns, now_ns))
+    refuse(RejectReason::kFutureStamp, "generation stamp in the future");
   if (!why) return true;
-  if (no_log_prob) ++rejected_no_log_prob_;
-  if (rejected_++ < 5)
+  rejected_.Add(reason);
+  if (rejected_.total() <= 5)
     spdlog::warn("transition of agent {} episode {} step {} rejected: {} (obs {}, global_state {})",
                  t.agent_id, t.episode_id, t.step, why, t.obs.size(), t.global_state.size());
   return false;
@@ -210,18 +221,20 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
                       {"critic_only", st.critic_only},
                       {"sequence_max_abs_log_ratio", st.sequence_max_abs_log_ratio},
                       {"initial_max_abs_log_ratio", st.initial_max_abs_log_ratio},
-                      {"rejected", rejected_},
-                      {"rejected_no_log_prob", rejected_no_log_prob_},
+                      {"rejected", rejected_.total()},
+                      {"rejected_no_log_prob", rejected_[runtime::RejectReason::kNoLogProb]},
+                      {"rejected_by_reason", rejected_.ByName()},
                       {"dropped_stale", dropped_stale_},
                       {"dropped_gap", dropped_gap_},
                       {"seconds", st.seconds}};
   AddBuildInfo(j);
   std::ofstream(fs::path(opt_.output) / "progress.jsonl", std::ios::app) << j.dump() << "\n";
-  spdlog::info("update {} -> version {}: {} sequences, {} steps (behaviour versions {}), reward "
-               "{:.3f}, pl {:.4f} vl {:.4f} kl {:.5f}, max |dlogp| {:.2g}, {:.2f} s; rejected {}",
-               st.update, trainer_->num_updates(), ready_.size(), steps, j["behaviour_versions"].dump(),
-               st.mean_reward, st.policy_loss, st.value_loss, st.approx_kl,
-               st.sequence_max_abs_log_ratio, st.seconds, rejected_);
+  spdlog::info(
+      "update {} -> version {}: {} sequences, {} steps (behaviour versions {}), reward "
+      "{:.3f}, pl {:.4f} vl {:.4f} kl {:.5f}, max |dlogp| {:.2g}, {:.2f} s; rejected {}",
+      st.update, trainer_->num_updates(), ready_.size(), steps, j["behaviour_versions"].dump(),
+      st.mean_reward, st.policy_loss, st.value_loss, st.approx_kl, st.sequence_max_abs_log_ratio,
+      st.seconds, rejected_.total());
   ready_.clear();
   ready_versions_.clear();
 }
@@ -251,21 +264,32 @@ int TrainerNode::Run(bus::Bus& bus) {
   std::map<std::uint32_t, Clock::time_point> ended;  // episode id -> when its end was seen
   std::set<std::uint32_t> flushed;
   const auto last_id = static_cast<std::uint32_t>(sc_.system.episodes - 1);
-  std::uint64_t received = 0;
+  std::uint64_t received = 0, accepted = 0;
+  runtime::EpisodeGate gate(sc_);
   while (!runtime::StopRequested()) {
     if (Clock::now() > idle_deadline) {
       spdlog::error("trainer: no episode activity for too long; is datri-target running?");
       return 1;
     }
     for (const auto& e : episode_sub.Take()) {
+      if (const auto why = gate.Check(e, runtime::WallNowNs());
+          why != runtime::RejectReason::kNone) {
+        rejected_.Add(why);
+        if (rejected_[why] <= 3)
+          spdlog::warn("trainer: Episode message refused ({}): episode {} phase {} from node {}",
+                       runtime::RejectReasonName(why), e.episode_id, e.phase, e.header.source_id);
+        continue;
+      }
       idle_deadline = Clock::now() + idle;
       if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kEnd) && !ended.count(e.episode_id))
         ended[e.episode_id] = Clock::now();
     }
+    const std::int64_t now_ns = runtime::WallNowNs();
     for (auto& t : transition_sub.Take()) {
       ++received;
       idle_deadline = Clock::now() + idle;
-      if (!Check(t)) continue;
+      if (!Check(t, now_ns)) continue;
+      ++accepted;
       if (flushed.count(t.episode_id)) {
         ++after_end_;
         continue;
@@ -303,12 +327,16 @@ int TrainerNode::Run(bus::Bus& bus) {
     if (ready_.size() >= static_cast<std::size_t>(opt_.batch_episodes * n_)) Update(weights_pub);
     if (flushed.count(last_id)) {
       Update(weights_pub);
-      spdlog::info("trainer: done after {} episodes: {} transitions, {} rejected ({} without a "
-                   "log-probability), {} after the end, {} stale sequences, {} with gaps; "
-                   "version {}",
-                   sc_.system.episodes, received, rejected_, rejected_no_log_prob_, after_end_,
-                   dropped_stale_, dropped_gap_, trainer_->num_updates());
-      if (received > 0 && rejected_ == received)
+      spdlog::info(
+          "trainer: done after {} episodes: {} transitions, {} rejected ({} without a "
+          "log-probability), {} after the end, {} stale sequences, {} with gaps; "
+          "version {}",
+          sc_.system.episodes, received, rejected_.total(),
+          rejected_[runtime::RejectReason::kNoLogProb], after_end_, dropped_stale_, dropped_gap_,
+          trainer_->num_updates());
+      if (rejected_.total() > 0)
+        spdlog::info("trainer: rejected by reason: {}", rejected_.Summary());
+      if (received > 0 && accepted == 0)
         spdlog::error("trainer: every transition was rejected; nothing was trained");
       return 0;
     }

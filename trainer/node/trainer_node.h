@@ -13,8 +13,9 @@
 // its terminated / truncated transition, or (open end) when the episode's end was announced and a
 // grace period passed. Transitions that cannot be trained on (no log-probability: the action was
 // not sampled; a policy version this trainer never published) and malformed ones (unknown agent,
-// wrong obs / global_state size, non-finite values, action outside [-1, 1]) are rejected and
-// counted (progress.jsonl: rejected, rejected_no_log_prob); sequences with a step gap
+// wrong obs / global_state size, non-finite values, action outside [-1, 1], a stamp in the
+// future), and Episode messages that runtime::EpisodeGate refuses, are rejected and counted
+// (progress.jsonl: rejected, rejected_no_log_prob, rejected_by_reason); sequences with a step gap
 // keep their gap-free prefix; sequences whose behaviour policy is more than max_lag versions
 // behind are dropped and counted. Every `batch_episodes` episodes' worth of complete sequences
 // (batch_episodes x num_agents) runs Trainer::UpdateFromSequences, then publishes the weights,
@@ -30,6 +31,7 @@
 #include <utility>
 #include <vector>
 
+#include "idl/runtime/episode_gate.h"
 #include "idl/runtime/node_support.h"
 #include "trainer/core/trainer.h"
 
@@ -66,7 +68,7 @@ class TrainerNode {
     std::vector<bus::Transition> steps;
     bool complete = false;
   };
-  bool Check(const bus::Transition& t);
+  bool Check(const bus::Transition& t, std::int64_t now_ns);
   void Update(bus::TopicPublisher<bus::PolicyWeights>& pub);
   void Publish(bus::TopicPublisher<bus::PolicyWeights>& pub);
   bool ToSequence(std::vector<bus::Transition>& steps, AgentSequence* out);
@@ -78,8 +80,8 @@ class TrainerNode {
   std::map<std::pair<std::uint32_t, std::uint32_t>, Open> open_;  // (episode, agent)
   std::vector<AgentSequence> ready_;
   std::vector<std::uint64_t> ready_versions_;
-  std::uint64_t rejected_ = 0, rejected_no_log_prob_ = 0, dropped_stale_ = 0, dropped_gap_ = 0,
-                after_end_ = 0;
+  runtime::RejectCounts rejected_;  // transitions and Episode messages
+  std::uint64_t dropped_stale_ = 0, dropped_gap_ = 0, after_end_ = 0;
   std::uint64_t weights_seq_ = 0;
 };
 
