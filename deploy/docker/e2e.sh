@@ -4,6 +4,7 @@
 #
 #   deploy/docker/e2e.sh [--scenario NAME] [--direct] [--torch] [--training] [--keep]
 #                        [--cache-layers] [--reuse-image]
+#   deploy/docker/e2e.sh --print-mirror
 #
 #   --scenario NAME  scenario in deploy/scenarios (default: smoke; needs env.num_agents: 2)
 #   --direct         network: direct (docker-compose.direct.yml: no channel service)
@@ -18,6 +19,10 @@
 #                    so a rerun only rebuilds what changed (default: everything is removed)
 #   --reuse-image    with --cache-layers: run the image a previous run left, without building
 #   --compose-file F another compose override file on top (repeatable)
+#   --print-mirror   print the Debian mirror the base image would be made from and exit (needs
+#                    neither root nor docker): the first bookworm archive named in the apt sources
+#                    under ${DATRI_APT_ETC:-/etc/apt} (one-line sources.list, *.list, deb822
+#                    *.sources), else http://deb.debian.org/debian
 #
 # Exit status: 0 pass, 1 failure, 77 skipped (not root, or a tool is missing).
 # Needs root, dockerd, docker, docker compose (v2 plugin) or docker-compose, and, the first time,
@@ -29,6 +34,21 @@
 # The daemon runs with --iptables=false --ip-forward=false --bridge=none: no NAT, no host
 # firewall changes; the image build uses the host network.
 set -euo pipefail
+
+# The host's Debian mirror (see --print-mirror). Only the files that exist are read: a host with
+# deb822 sources only has no sources.list, and a missing file must not end the script.
+debian_mirror() {
+  local etc=${DATRI_APT_ETC:-/etc/apt} f mirror= files=()
+  for f in "$etc/sources.list" "$etc"/sources.list.d/*.list "$etc"/sources.list.d/*.sources; do
+    [[ -f $f && -r $f ]] && files+=("$f")
+  done
+  if (( ${#files[@]} )); then
+    mirror=$(awk '$1=="URIs:" && $2 ~ /\/debian\/?$/ {print $2; exit}
+      $1=="deb" && $0 ~ / bookworm / {for(i=2;i<=NF;i++) if ($i ~ /^https?:.*\/debian\/?$/) {print $i; exit}}' "${files[@]}")
+  fi
+  echo "${mirror:-http://deb.debian.org/debian}"
+}
+
 main() {
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -44,6 +64,7 @@ while (( $# )); do
     --cache-layers) cache_layers=1 ;;
     --reuse-image) reuse=1 ;;
     --compose-file) extra_compose+=("${2:?--compose-file needs a file}"); shift ;;
+    --print-mirror) debian_mirror; exit 0 ;;
     -h|--help) sed -n "2,/^set -euo/p" "$0" | sed "$ d"; exit 0 ;;
     *) echo "e2e.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
@@ -162,10 +183,7 @@ rootfs_tar=$cache/debian-bookworm-rootfs.tar
 if [[ ! -s $rootfs_tar ]]; then
   step "making the Debian 12 base image with debootstrap (cached in $rootfs_tar)"
   command -v debootstrap >/dev/null || skip "'debootstrap' not found (apt-get install debootstrap)"
-  # The host's Debian mirror (deb822 URIs: or one-line deb entries); deb.debian.org otherwise.
-  mirror=$(cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list /etc/apt/sources.list.d/*.sources 2>/dev/null |
-    awk '$1=="URIs:" && $2 ~ /\/debian\/?$/ {print $2; exit} $1=="deb" && $0 ~ / bookworm / {for(i=2;i<=NF;i++) if ($i ~ /^https?:.*\/debian\/?$/) {print $i; exit}}')
-  mirror=${mirror:-http://deb.debian.org/debian}
+  mirror=$(debian_mirror)
   info "mirror $mirror"
   debootstrap --variant=minbase bookworm "$work/rootfs" "$mirror" >"$work/debootstrap.log" 2>&1 ||
     { tail -20 "$work/debootstrap.log" >&2; fail "debootstrap failed"; }

@@ -12,6 +12,10 @@ if(TARGET datri_conformance_samples AND TARGET datri_bus_fastdds AND TARGET datr
 endif()
 
 # ---- Containers (deploy/docker/e2e.sh): image build, docker compose run, metrics report ----
+# Its mirror detection alone, on apt configurations the test writes (no root, no docker: unit).
+add_test(NAME docker_e2e_mirror
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker_mirror_test.sh ${PROJECT_SOURCE_DIR}/deploy/docker/e2e.sh)
+set_tests_properties(docker_e2e_mirror PROPERTIES LABELS unit TIMEOUT 60)
 # Needs root, docker.io, docker-compose and debootstrap (exit 77 = skipped); builds the image from
 # scratch on a private daemon, so it is slow: one hour at most.
 add_test(NAME docker_e2e COMMAND ${PROJECT_SOURCE_DIR}/deploy/docker/e2e.sh)
