@@ -39,4 +39,8 @@ if ! cmp -s "$out/a.csv" "$out/b.csv"; then
   diff "$out/a.csv" "$out/b.csv" | head -4 | cut -c1-300
   exit 1
 fi
-echo "PASS: $rows trace rows identical ($(basename "$scenario") $*, policy $(basename "$policy"))"
+# The estimator's TargetTrack is in the comparison: the traces must hold tracked steps.
+tracked=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "track_valid") c = i; next }
+                   $c == 1 { ++n } END { print n + 0 }' "$out/a.csv")
+[[ $tracked -gt 0 ]] || { echo "FAIL: no tracked step in the trace"; exit 1; }
+echo "PASS: $rows trace rows identical, $tracked with a track ($(basename "$scenario") $*, policy $(basename "$policy"))"
