@@ -79,6 +79,9 @@ PanelFigure SweepPanels(const std::vector<std::string>& inputs, std::optional<do
     const std::string label = LabelOf(in);
     panels[0].lines.push_back(
         {label, x, t.Column("rmse_m", kSweepWhat), t.Column("rmse_std_m", kSweepWhat)});
+    // Sweeps written since the estimator has a tracker carry its RMSE too.
+    if (t.Has("track_rmse_m"))
+      panels[0].lines.push_back({label + " (track)", x, t.Column("track_rmse_m", kSweepWhat), {}});
     panels[1].lines.push_back({label, x, t.Column("sqrt_trace_m", kSweepWhat), {}});
     panels[2].lines.push_back({label, x, t.Column("visibility_pct", kSweepWhat), {}});
   }

@@ -112,6 +112,18 @@ TEST(Figures, SweepDrawsErrorBarsAndTheDefaultAsReference) {
   EXPECT_EQ(*f.panels[0].reference_x, 5.0);  // target/core/config.h: 5 m/s
   EXPECT_EQ(*SweepPanels({path}, 7.5).panels[2].reference_x, 7.5);
   EXPECT_FALSE(SweepPanels({path}, std::nan("")).panels[1].reference_x.has_value());
+  EXPECT_EQ(f.panels[0].lines.size(), 1u);  // no tracker column
+}
+
+TEST(Figures, SweepWithATrackerColumnDrawsTheTrackBesideTheRays) {
+  const std::string path = Write("plot_delay_track.csv",
+                                 "latency_mean_ms,N,rmse_m,rmse_std_m,sqrt_trace_m,visibility_pct,"
+                                 "track_rmse_m\n0,4,1,0.1,2,90,0.5\n500,4,3,0.3,3,60,0.9\n");
+  const PanelFigure f = SweepPanels({path}, std::nullopt);
+  ASSERT_EQ(f.panels[0].lines.size(), 2u);
+  EXPECT_EQ(f.panels[0].lines[1].y, (std::vector<double>{0.5, 0.9}));
+  EXPECT_NE(f.panels[0].lines[1].label.find("track"), std::string::npos);
+  EXPECT_EQ(f.panels[1].lines.size(), 1u);
 }
 
 // Two episodes, two steps, two agents, by hand: step 1 valid in both (errors 1 and 3 m, √trΣ 2
