@@ -21,7 +21,9 @@ namespace datri::world {
 // Per world, the step just taken (estimator's view; for datri-eval and traces).
 struct StepMetrics {
   int step = 0;                     // steps since the episode start, after this step
-  bool tri_valid = false;           // the estimator's triangulation is valid
+  bool tri_valid = false;           // the estimator's triangulation is valid and not stale
+  bool stale = false;               // the triangulation is valid but uses a record older than
+                                    // estimator.max_record_age_s (so tri_valid is false)
   bool visible = false;             // >= 2 valid detections held by the estimator
   // >= 2 records held by the estimator whose detector miss draw did not fall: the step a policy
   // keeping the target in every view, big enough and in range could have made valid. visible
@@ -39,6 +41,10 @@ struct StepMetrics {
 
 struct EstimatorScore {
   estimator::TriangulationResult estimate;
+  double max_aoi_s = 0.0;  // the oldest record with a detection among those held (0 if none)
+  bool stale = false;      // max_aoi_s above estimator.max_record_age_s (when that is > 0)
+  // The estimate stands: a valid triangulation of records none of which is stale.
+  bool Usable() const { return estimate.valid && !stale; }
   int detections = 0;  // held records with a valid detection (rays)
   int not_missed = 0;  // held records whose miss draw did not fall (simulator only)
 };

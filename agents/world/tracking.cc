@@ -56,7 +56,7 @@ void TrackHeld(const EnvConfig& c, const agents::HeldRecord* held, double t_s,
     for (int j = k; j > 0 && fresh[j].t_s < fresh[j - 1].t_s; --j)
       std::swap(fresh[j], fresh[j - 1]);
 
-  if (!s.tracker.Active() && score.estimate.valid) {
+  if (!s.tracker.Active() && score.Usable()) {
     // The rays met somewhere along the target's path over the records' age spread: widen the
     // position covariance by the distance an init_velocity_sigma target covers in it.
     const double spread = newest_used - oldest_used;

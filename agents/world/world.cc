@@ -145,6 +145,7 @@ void World::Step(const float* actions, float* rewards) {
   m.track_error_m = ts.error_m;
   m.track_nees = ts.nees;
   accumulator_.Add(m.tri_valid, m.visible, m.error_m, o.collisions);
+  if (m.stale) accumulator_.AddStale();
   accumulator_.AddTrack(ts.valid, m.tri_valid, ts.error_m, ts.nees, kNees95Dof3);
   if (m.end != EndReason::kNone) last_episode_ = accumulator_.EndEpisode();
 }
@@ -196,7 +197,7 @@ TraceRow MakeTraceRow(const World& w, int episode, const float* rewards) {
     if (rewards) r.reward[i] = rewards[i];
   }
   const estimator::TriangulationResult& e = w.estimator_score().estimate;
-  r.est_valid = e.valid;
+  r.est_valid = w.estimator_score().Usable();
   r.p_est = e.p_WT;
   r.est_sqrt_trace_m = e.sqrt_trace;
   r.est_error_m = w.last_step().error_m;

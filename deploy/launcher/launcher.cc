@@ -231,7 +231,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
       if (e.episode_id != episode) continue;
       ++total;
       auto it = truth.find(e.step);
-      if (e.valid && it != truth.end()) {
+      if (e.valid && !e.stale && it != truth.end()) {
         ++valid;
         double d2 = 0;
         for (int k = 0; k < 3; ++k) d2 += (e.p_W[k] - it->second[k]) * (e.p_W[k] - it->second[k]);

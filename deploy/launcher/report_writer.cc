@@ -75,6 +75,18 @@ void WriteMetricsTable(std::ostream& md, const RunRecord& run, const nlohmann::j
         "episodes |\n"
      << "|---|---|---|---|---|---|---|---|\n"
      << row << "\n";
+  if (metrics.contains("estimator_aoi_ms")) {
+    const auto& g = metrics["estimator_aoi_ms"];
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "Age of the records the estimator held (every scored step, outages included): "
+                  "p50 %.0f ms, p95 %.0f ms, p99 %.0f ms, max %.0f ms; stale steps (a record "
+                  "older than %.2f s, counted as not valid) %.2f %%.\n\n",
+                  g["p50"].get<double>(), g["p95"].get<double>(), g["p99"].get<double>(),
+                  g["max"].get<double>(), sc.env.estimator.max_record_age_s,
+                  a.contains("stale_pct") ? a["stale_pct"]["mean"].get<double>() : 0.0);
+    md << line;
+  }
 }
 
 void WriteChannelTable(std::ostream& md, const nlohmann::json& channel) {

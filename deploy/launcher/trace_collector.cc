@@ -54,7 +54,7 @@ void TraceCollector::Take(const std::vector<bus::TargetState>& truth,
   for (const auto& e : estimates) {
     if (e.step == 0 || !Keeps(e.episode_id)) continue;
     Row& r = At(e.episode_id, e.step);
-    r.row.est_valid = e.valid;
+    r.row.est_valid = e.valid && !e.stale;
     r.row.p_est = {e.p_W[0], e.p_W[1], e.p_W[2]};
     r.row.est_sqrt_trace_m = e.sqrt_trace;
     for (std::uint32_t i = 0; i < n; ++i)

@@ -69,6 +69,12 @@ struct EstimatorConfig {
   double min_depth = 0.1;  // m, the point must lie at least this far in front of every
                            // camera (z in the camera frame); [0, 1e6]
   NoiseSigmas sigma;       // noise budget of the covariance
+  // s, a triangulation that uses a record older than this (AoI at the estimator) is stale and
+  // counts as not valid; 0 turns the bound off. Not in the paper, whose estimates stay valid
+  // however old their records (an outage of a sender kept the last records "valid" for
+  // seconds). The default is five times the inter-agent link's mean latency plus its longest
+  // sampling interval (0.1 s each): an estimate that old misses the target by metres; [0, 60]
+  double max_record_age_s = 0.5;
   // true: the estimate is one Gauss-Newton step of the pixel-residual weighted least squares
   // (weights from `sigma`) from the closed-form intersection, an estimate whose first-order
   // covariance is the multi-source one reported; false: the closed-form intersection itself
@@ -111,6 +117,7 @@ void VisitFields(C& c, V& v) {
   v("max_condition_number", c.max_condition_number, Range(1.0, 1e15));
   v("min_depth", c.min_depth, Range(0.0, 1e6));
   v("sigma", c.sigma);
+  v("max_record_age_s", c.max_record_age_s, Range(0.0, 60.0));
   v("weighted_refinement", c.weighted_refinement);
   v("covariance_model", c.covariance_model);
   v("tracker", c.tracker);

@@ -49,6 +49,8 @@ EpisodeMetrics EpisodeAccumulator::EndEpisode() {
   m.collision_events = collisions_;
   m.collisions_pct = static_cast<double>(collisions_) * per_step;
   m.track_loss = track_loss_;
+  m.stale_steps = stale_steps_;
+  m.stale_pct = stale_steps_ * per_step;
   m.track_steps = track_steps_;
   m.track_valid_pct = track_steps_ * per_step;
   m.has_track_rmse = track_steps_ > 0;
@@ -100,7 +102,7 @@ AggregateMetrics MetricsAggregator::Summarize(double lo_pct, double hi_pct) cons
   AggregateMetrics a;
   a.episodes = static_cast<int>(episodes_.size());
   std::vector<double> rmse, valid, vis, conv, coll, loss;
-  std::vector<double> t_valid, t_rmse, t_rmse_tri, t_nees, t_in95;
+  std::vector<double> t_valid, t_rmse, t_rmse_tri, t_nees, t_in95, stale;
   for (const EpisodeMetrics& m : episodes_) {
     if (m.has_rmse) rmse.push_back(m.rmse_m);
     valid.push_back(m.tri_valid_pct);
@@ -108,6 +110,7 @@ AggregateMetrics MetricsAggregator::Summarize(double lo_pct, double hi_pct) cons
     conv.push_back(m.convergence_steps);
     coll.push_back(m.collisions_pct);
     loss.push_back(m.track_loss);
+    stale.push_back(m.stale_pct);
     t_valid.push_back(m.track_valid_pct);
     if (m.has_track_rmse) {
       t_rmse.push_back(m.track_rmse_m);
@@ -122,12 +125,33 @@ AggregateMetrics MetricsAggregator::Summarize(double lo_pct, double hi_pct) cons
   a.convergence_steps = ClippedSummary(std::move(conv), lo_pct, hi_pct);
   a.collisions_pct = ClippedSummary(std::move(coll), lo_pct, hi_pct);
   a.track_loss = ClippedSummary(std::move(loss), lo_pct, hi_pct);
+  a.stale_pct = ClippedSummary(std::move(stale), lo_pct, hi_pct);
   a.track_valid_pct = ClippedSummary(std::move(t_valid), lo_pct, hi_pct);
   a.track_rmse_m = ClippedSummary(std::move(t_rmse), lo_pct, hi_pct);
   a.track_rmse_tri_m = ClippedSummary(std::move(t_rmse_tri), lo_pct, hi_pct);
   a.track_nees_mean = ClippedSummary(std::move(t_nees), lo_pct, hi_pct);
   a.track_nees_in95_pct = ClippedSummary(std::move(t_in95), lo_pct, hi_pct);
   return a;
+}
+
+void AgeHistogram::Add(double age_s) {
+  if (!std::isfinite(age_s)) return;
+  const double ms = std::max(0.0, age_s * 1e3);
+  const int bin = ms >= kMaxMs ? kMaxMs : static_cast<int>(ms);
+  ++bins_[bin];
+  ++count_;
+  max_ms_ = std::max(max_ms_, ms);
+}
+
+double AgeHistogram::PercentileMs(double pct) const {
+  if (count_ == 0) return 0.0;
+  const double want = std::clamp(pct, 0.0, 100.0) / 100.0 * static_cast<double>(count_);
+  std::int64_t seen = 0;
+  for (int b = 0; b <= kMaxMs; ++b) {
+    seen += bins_[b];
+    if (seen > 0 && static_cast<double>(seen) >= want) return std::min<double>(b + 1, max_ms_);
+  }
+  return max_ms_;
 }
 
 TimestepProfile::TimestepProfile(int num_steps)

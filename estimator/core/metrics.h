@@ -13,6 +13,8 @@
 //                   kept in the aggregate, so failing to converge counts as slow convergence.
 //   collisions_pct  100 * (sum of collision events) / steps.
 //   track_loss      number of valid -> invalid transitions between consecutive steps.
+//   stale_pct       100 * (steps whose triangulation was valid but used a record older than
+//                   estimator.max_record_age_s, so counted as not valid) / steps (AddStale).
 // The target tracker's (tracker.h; not part of the paper's table), over the steps it was given
 // (AddTrack):
 //   track_valid_pct  100 * (steps with an active track) / steps.
@@ -50,6 +52,8 @@ struct EpisodeMetrics {
   std::int64_t collision_events = 0;
   double collisions_pct = 0.0;
   int track_loss = 0;
+  int stale_steps = 0;
+  double stale_pct = 0.0;
   int track_steps = 0;
   double track_valid_pct = 0.0;
   bool has_track_rmse = false;
@@ -69,6 +73,8 @@ class EpisodeAccumulator {
   void Add(bool valid_tri, bool visible, double error_m, int collision_count);
   // The tracker at the same step (call after Add): valid_track: a track exists; error_m and
   // nees read only when valid_track; valid_tri as given to Add.
+  // This step's triangulation was valid but stale (call beside Add, which got valid_tri false).
+  void AddStale() { ++stale_steps_; }
   void AddTrack(bool valid_track, bool valid_tri, double error_m, double nees, double nees_bound);
   // Metrics of the steps added since the last EndEpisode (or construction); then resets.
   EpisodeMetrics EndEpisode();
@@ -83,6 +89,7 @@ class EpisodeAccumulator {
   std::int64_t collisions_ = 0;
   int track_loss_ = 0;
   bool prev_valid_ = false;
+  int stale_steps_ = 0;
   int track_steps_ = 0;
   int track_tri_steps_ = 0;
   int track_in95_ = 0;
@@ -116,6 +123,7 @@ struct AggregateMetrics {
   MetricSummary convergence_steps;
   MetricSummary collisions_pct;
   MetricSummary track_loss;
+  MetricSummary stale_pct;
   MetricSummary track_valid_pct;      // over every episode
   MetricSummary track_rmse_m;         // over episodes with has_track_rmse
   MetricSummary track_rmse_tri_m;     // over episodes with has_track_rmse_tri
@@ -131,6 +139,24 @@ class MetricsAggregator {
 
  private:
   std::vector<EpisodeMetrics> episodes_;
+};
+
+// Distribution of ages (AoI) in 1 ms bins up to kMaxMs; older ages fall in the last bin and
+// the maximum is kept exactly. Allocates once; Add does not allocate.
+class AgeHistogram {
+ public:
+  static constexpr int kMaxMs = 60'000;
+  AgeHistogram() : bins_(kMaxMs + 1, 0) {}
+  void Add(double age_s);
+  std::int64_t count() const { return count_; }
+  double max_ms() const { return max_ms_; }
+  // The smallest bin's upper edge (ms) below which pct % of the ages lie; 0 when empty.
+  double PercentileMs(double pct) const;
+
+ private:
+  std::vector<std::int64_t> bins_;
+  std::int64_t count_ = 0;
+  double max_ms_ = 0.0;
 };
 
 // Per-timestep averages across episodes (the paper's Fig. 3): at step k, RMSE over the

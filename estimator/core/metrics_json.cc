@@ -15,6 +15,7 @@ nlohmann::json AggregateJson(const AggregateMetrics& a) {
           {"convergence_steps", SummaryJson(a.convergence_steps)},
           {"collisions_pct", SummaryJson(a.collisions_pct)},
           {"track_loss", SummaryJson(a.track_loss)},
+          {"stale_pct", SummaryJson(a.stale_pct)},
           {"track_valid_pct", SummaryJson(a.track_valid_pct)},
           {"track_rmse_m", SummaryJson(a.track_rmse_m)},
           {"track_rmse_tri_m", SummaryJson(a.track_rmse_tri_m)},

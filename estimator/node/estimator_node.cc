@@ -199,6 +199,8 @@ void EstimatorNode::Score(std::uint32_t step, StepTruth& s) {
     // Wall ns on the wall clock; in lockstep the simulated ns the world reports.
     est.aoi_ns[i] = sc_.system.lockstep ? world::AoiNs(held[i]) : h.has ? now - h.gen_ns : -1;
   }
+  for (int i = 0; i < n_; ++i)
+    if (held[i].has_data) aoi_hist_.Add(held[i].aoi_s);
   const world::EstimatorScore score = world::ScoreHeld(sc_.env, held.data());
   world::StepMetrics m;
   ScoreStep(score, s.p_T, m);
@@ -210,6 +212,7 @@ void EstimatorNode::Score(std::uint32_t step, StepTruth& s) {
   }
   const int collisions = world::CountCollisions(sc_.env, p.data(), present.data());
   acc_.Add(m.tri_valid, m.visible, m.error_m, collisions);
+  if (m.stale) acc_.AddStale();
   world::TrackHeld(sc_.env, held.data(), world::StepTimeS(sc_.env, static_cast<int>(step)), score,
                    track_);
   const world::TrackScore ts = world::ScoreTrack(track_.estimate, s.p_T);
@@ -228,6 +231,8 @@ void EstimatorNode::Score(std::uint32_t step, StepTruth& s) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) est.cov[a * 3 + b] = r.cov(a, b);
   est.sqrt_trace = r.valid ? r.sqrt_trace : 0.0;
+  est.max_aoi_ns = score.detections > 0 ? std::llround(score.max_aoi_s * 1e9) : -1;
+  est.stale = r.valid && score.stale;
   estimate_pub_.Publish(est);
 }
 
@@ -254,25 +259,31 @@ void EstimatorNode::ScoreReady(bool force_all, std::uint32_t up_to) {
   while (next_step_ <= up_to) {
     auto it = truth_.find(next_step_);
     bool ready = it != truth_.end() && it->second.has_target;
+    bool lost_truth = false;
     if (sc_.system.lockstep && !force_all) {
       bool all = ready && !it->second.have.empty();
       for (bool h : all ? it->second.have : std::vector<bool>{}) all = all && h;
       if (!all || !LockstepComplete(next_step_)) return;
-    } else if (ready && !force_all) {
-      bool all = !it->second.have.empty();
-      for (bool h : it->second.have) all = all && h;
-      // A step whose agent truth is incomplete is scored once later steps are in.
+    } else if (!force_all) {
+      // Best-effort truth can be lost: a step whose agent truth is incomplete is scored once
+      // later steps are in, and a step whose TargetState never came is then passed over
+      // (counted), instead of holding back every later step of the episode.
       const auto later = truth_.find(next_step_ + 3);
-      ready = all || (later != truth_.end() && later->second.has_target);
+      const bool later_in = later != truth_.end() && later->second.has_target;
+      if (ready) {
+        bool all = !it->second.have.empty();
+        for (bool h : it->second.have) all = all && h;
+        ready = all || later_in;
+      } else {
+        lost_truth = later_in;
+      }
     }
-    if (!ready && !force_all) return;
+    if (!ready && !lost_truth && !force_all) return;
     if (it != truth_.end() && it->second.has_target) {
       Score(next_step_, it->second);
     } else {
-      StepTruth none;
       ++rejected_;  // the step's truth never came: scored as invalid
       acc_.Add(false, false, 0.0, 0);
-      (void)none;
     }
     if (it != truth_.end()) truth_.erase(it);
     ++next_step_;
@@ -326,6 +337,7 @@ void EstimatorNode::WriteMetrics() const {
                              {"converged", m.converged}, {"convergence_steps", m.convergence_steps},
                              {"collision_events", m.collision_events},
                              {"collisions_pct", m.collisions_pct}, {"track_loss", m.track_loss},
+                             {"stale_pct", m.stale_pct},
                              {"track_valid_pct", m.track_valid_pct},
                              {"has_track_rmse", m.has_track_rmse}, {"track_rmse_m", m.track_rmse_m},
                              {"track_rmse_tri_m", m.track_rmse_tri_m},
@@ -334,6 +346,12 @@ void EstimatorNode::WriteMetrics() const {
   }
   j["aggregate"] = AggregateJson(agg_.Summarize(kSummaryLoPct, kSummaryHiPct));
   AddBuildInfo(j);
+  // Simulated ms (wall ms times system.time_scale off lockstep), as the world's AoI.
+  j["estimator_aoi_ms"] = {{"n", aoi_hist_.count()},
+                           {"p50", aoi_hist_.PercentileMs(50)},
+                           {"p95", aoi_hist_.PercentileMs(95)},
+                           {"p99", aoi_hist_.PercentileMs(99)},
+                           {"max", aoi_hist_.max_ms()}};
   j["rejected_inputs"] = rejected_;
   j["rejected_inputs_by_reason"] = RejectedByReason();
   j["env"] = world::SummarizeEnvConfig(sc_.env);

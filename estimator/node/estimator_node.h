@@ -115,6 +115,7 @@ class EstimatorNode {
   std::map<std::uint32_t, StepTruth> truth_;
   std::uint32_t next_step_ = 1;
   world::TrackState track_;
+  AgeHistogram aoi_hist_;  // every scored step's held records, outages included
   EpisodeAccumulator acc_;
   MetricsAggregator agg_;
   std::vector<std::uint32_t> episode_ids_;

@@ -89,6 +89,8 @@ TargetEstimate MakeTargetEstimate(uint32_t i) {
   for (int k = 0; k < 9; ++k) m.cov[k] = D(i, 20 + k) * 1e-3;
   m.sqrt_trace = 0.321 + i;
   m.aoi_ns = {33'000'000, 101'000'000 + i, -5, 1LL << 40};
+  m.max_aoi_ns = 600'000'000 + i;
+  m.stale = (i % 3) == 0;
   return m;
 }
 

@@ -38,8 +38,9 @@ if(DATRI_WITH_FASTDDS)
   add_test(NAME integration_kill_agent COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml kill 144)
   add_test(NAME integration_smoke_direct COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml smoke 145
            --set system.network=direct)
+  add_test(NAME integration_stall_channel COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml stall 162)
   set_tests_properties(integration_smoke_fastdds integration_kill_agent integration_smoke_direct
-                       PROPERTIES LABELS integration TIMEOUT 90)
+                       integration_stall_channel PROPERTIES LABELS integration TIMEOUT 90)
 endif()
 if(DATRI_WITH_CYCLONEDDS)
   add_test(NAME integration_smoke_cyclonedds COMMAND ${_sh} ${_launch} ${_sc}/smoke_cyclonedds.yaml smoke 142)

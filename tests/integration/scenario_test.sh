@@ -7,6 +7,10 @@
 #               (scenario seed; the same draws, other timing)
 #       channel smoke + delivered latency and drop rate against the configured channel
 #       kill    kill agent 1 mid-run: the launcher must exit non-zero and name agent_1
+#       stall   stop the channel (SIGSTOP) for 1.5 s in the first episode, at real time: the run
+#               completes, the estimator's held records reach AoI > 1 s and the steps that used
+#               them are flagged stale (metrics.json stale_pct > 0, counted as not valid), and
+#               the report gives the AoI percentiles and the stale share
 set -uo pipefail
 # -h/--help: this header; missing arguments: the header on stderr, exit 2.
 usage() { sed -n '2,/^[^#]/{/^#/{s/^# \{0,1\}//;p}}' "$0"; }
@@ -35,6 +39,36 @@ if [[ $mode == kill ]]; then
   grep -q "agent_1" "$out/report/report.md" || { echo "FAIL: report does not name agent_1"; exit 1; }
   grep -q "signal" "$out/report/report.md" || { echo "FAIL: report does not give the signal"; exit 1; }
   echo "PASS: launcher exit $rc, agent_1 reported"
+  exit 0
+fi
+
+if [[ $mode == stall ]]; then
+  "$launcher" "${args[@]}" --set system.time_scale=1 --set system.episodes=2 >"$out/log" 2>&1 &
+  lpid=$!
+  for _ in $(seq 300); do
+    grep -q "episode 1/2 seed" "$out/log" && break
+    sleep 0.1
+  done
+  cpid=$(pgrep -P "$lpid" -f -- "datri-channel" || true)
+  [[ -n $cpid ]] || { echo "FAIL: no datri-channel child"; kill "$lpid"; exit 1; }
+  sleep 1.5
+  kill -STOP "$cpid"
+  sleep 1.5
+  kill -CONT "$cpid"
+  wait "$lpid"
+  rc=$?
+  [[ $rc -eq 0 ]] || { echo "FAIL: launcher exit $rc"; tail -20 "$out/log"; exit 1; }
+  python3 - "$out/metrics.json" <<'PY' || exit 1
+import json, sys
+m = json.load(open(sys.argv[1]))
+aoi = m["estimator_aoi_ms"]
+stale = [e["stale_pct"] for e in m["episodes"]]
+print("AoI ms", aoi, "stale % per episode", stale)
+assert aoi["max"] > 1000, "the stop did not age the held records"
+assert stale[0] > 0, "no stale step in the stalled episode"
+PY
+  grep -q "stale steps" "$out/report/report.md" || { echo "FAIL: report has no stale share"; exit 1; }
+  echo "PASS: stalled channel flagged stale"
   exit 0
 fi
 

@@ -66,6 +66,20 @@ TEST(EstimatorMetricsTest, HandComputedTrackerEpisode) {
   EXPECT_FALSE(acc.EndEpisode().has_track_rmse) << "the accumulator starts over";
 }
 
+TEST(EstimatorMetricsTest, AgeHistogramPercentilesByHand) {
+  AgeHistogram h;
+  EXPECT_EQ(h.PercentileMs(50), 0.0);
+  for (int ms = 1; ms <= 100; ++ms) h.Add((ms - 0.5) * 1e-3);  // one age in each 1 ms bin
+  h.Add(std::nan(""));                                           // ignored
+  EXPECT_EQ(h.count(), 100);
+  EXPECT_DOUBLE_EQ(h.PercentileMs(50), 50.0);
+  EXPECT_DOUBLE_EQ(h.PercentileMs(95), 95.0);
+  EXPECT_DOUBLE_EQ(h.PercentileMs(100), 99.5);  // capped at the exact maximum
+  h.Add(3600.0);                                 // an hour-long outage: in the last bin
+  EXPECT_DOUBLE_EQ(h.max_ms(), 3.6e6);
+  EXPECT_DOUBLE_EQ(h.PercentileMs(100), AgeHistogram::kMaxMs + 1.0);
+}
+
 TEST(EstimatorMetricsTest, NeverValidEpisodeIsCensored) {
   EpisodeAccumulator acc;
   for (int k = 0; k < 5; ++k) acc.Add(false, k % 2 == 0, 0.0, 0);
@@ -180,7 +194,7 @@ TEST(EstimatorMetricsTest, SummaryJsonNamesTheStatisticsOnce) {
   for (const auto& [k, value] : a.items()) metrics.insert(k);
   EXPECT_EQ(metrics, (std::set<std::string>{"episodes", "rmse_m", "tri_valid_pct", "visibility_pct",
                                             "convergence_steps", "collisions_pct", "track_loss",
-                                            "track_valid_pct", "track_rmse_m", "track_rmse_tri_m",
+                                            "stale_pct", "track_valid_pct", "track_rmse_m", "track_rmse_tri_m",
                                             "track_nees_mean", "track_nees_in95_pct"}));
   EXPECT_EQ(a["episodes"], 1);
   EXPECT_DOUBLE_EQ(a["rmse_m"]["mean"].get<double>(), 3.0);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 #include <string>
@@ -118,6 +120,44 @@ TEST(ScoreTrack, NeesIsTheMahalanobisDistanceByHand) {
   EXPECT_NEAR(s.error_m, std::sqrt(1 + 4 + 0.25), 1e-12);
   t.valid = false;
   EXPECT_FALSE(ScoreTrack(t, Eigen::Vector3d::Zero()).valid);
+}
+
+// Staleness (estimator.max_record_age_s) on the records a world step left the estimator: the
+// same records with one AoI raised past the bound.
+TEST(ScoreHeld, ARecordOlderThanTheBoundMakesTheEstimateStale) {
+  EnvConfig c = EasyFull();
+  World w(c);
+  std::vector<float> rewards(c.num_agents);
+  const std::vector<float> actions = Still(c);
+  w.Reset(7, {});
+  std::array<agents::HeldRecord, agents::kMaxAgents> held{};
+  for (int k = 0; k < 100; ++k) {
+    w.Step(actions.data(), rewards.data());
+    if (w.estimator_score().estimate.valid) break;
+  }
+  ASSERT_TRUE(w.estimator_score().estimate.valid);
+  double oldest = 0.0;
+  for (int i = 0; i < c.num_agents; ++i) {
+    held[i] = w.estimator_held(i);
+    if (held[i].has_data && held[i].record.det_valid > 0.5) oldest = std::max(oldest, held[i].aoi_s);
+  }
+  const EstimatorScore fresh = ScoreHeld(c, held.data());
+  EXPECT_EQ(fresh.max_aoi_s, oldest);
+  EXPECT_LT(oldest, c.estimator.max_record_age_s);
+  EXPECT_TRUE(fresh.Usable());
+
+  held[1].aoi_s = c.estimator.max_record_age_s + 0.01;
+  const EstimatorScore old = ScoreHeld(c, held.data());
+  EXPECT_TRUE(old.estimate.valid) << "the geometry does not look at ages";
+  EXPECT_TRUE(old.stale);
+  StepMetrics m;
+  ScoreStep(old, w.target().p_W, m);
+  EXPECT_FALSE(m.tri_valid);
+  EXPECT_TRUE(m.stale);
+  EXPECT_EQ(m.error_m, 0.0);
+
+  c.estimator.max_record_age_s = 0.0;  // the bound off: the paper's rule
+  EXPECT_FALSE(ScoreHeld(c, held.data()).stale);
 }
 
 }  // namespace
