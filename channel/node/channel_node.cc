@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agents/core/base/atomic_file.h"
 #include "agents/core/base/build_info.h"
 #include "agents/core/base/config_error.h"
 #include "idl/runtime/early_inputs.h"
@@ -94,6 +95,7 @@ bool ChannelNode::FinishEpisode(std::uint32_t episode_id) {
   EndEpisode();
   episodes_done_ = static_cast<int>(episode_id) + 1;
   PublishStats();
+  WriteReport();  // after every episode: a crash loses at most the episode under way
   return episodes_done_ >= sc_.system.episodes;
 }
 
@@ -264,8 +266,7 @@ void ChannelNode::WriteReport() const {
                           {"mean_aoi_ms", l.aoi_n ? l.aoi_sum / l.aoi_n * 1e3 : 0.0}});
   }
   AddBuildInfo(j);
-  std::filesystem::create_directories(sc_.system.output);
-  std::ofstream(std::filesystem::path(sc_.system.output) / "channel.json") << j.dump(2) << "\n";
+  WriteFileAtomically(std::filesystem::path(sc_.system.output) / "channel.json", j.dump(2) + "\n");
 }
 
 int ChannelNode::Run() {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agents/core/base/atomic_file.h"
 #include "agents/core/base/build_info.h"
 #include "agents/core/base/config_error.h"
 #include "agents/core/observation.h"
@@ -59,6 +60,20 @@ void EstimatorNode::StartEpisode(const bus::Episode& ep) {
 void EstimatorNode::Reject(runtime::RejectReason why) {
   ++rejected_;
   rejected_by_.Add(why);
+}
+
+bool EstimatorNode::JoinedLate(const bus::Episode& ep) {
+  // On the wall clock an episode that began well before this process did (a restart; Episode
+  // is transient-local) would be scored from whatever is left of it: a phantom episode. The
+  // next one is scored whole.
+  if (sc_.system.lockstep) return false;
+  if (late_skipped_.count(ep.episode_id) > 0) return true;
+  const std::int64_t slack_ns = 1'000'000'000;
+  if (ep.start_time_ns + slack_ns >= started_ns_) return false;
+  late_skipped_.insert(ep.episode_id);
+  spdlog::warn("estimator: joined episode {} {:.1f} s after its start; it is not scored",
+               ep.episode_id, (started_ns_ - ep.start_time_ns) * 1e-9);
+  return true;
 }
 
 void EstimatorNode::TakeInputs() {
@@ -316,6 +331,8 @@ void EstimatorNode::FinishEpisode(std::uint32_t steps) {
       m.track_valid_pct);
   in_episode_ = false;
   next_episode_id_ = episode_.episode_id + 1;
+  // After every episode, so that a crash loses at most the episode under way.
+  WriteMetrics();
 }
 
 std::map<std::string, std::uint64_t> EstimatorNode::RejectedByReason() const {
@@ -355,8 +372,7 @@ void EstimatorNode::WriteMetrics() const {
   j["rejected_inputs"] = rejected_;
   j["rejected_inputs_by_reason"] = RejectedByReason();
   j["env"] = world::SummarizeEnvConfig(sc_.env);
-  std::filesystem::create_directories(sc_.system.output);
-  std::ofstream(std::filesystem::path(sc_.system.output) / "metrics.json") << j.dump(2) << "\n";
+  WriteFileAtomically(std::filesystem::path(sc_.system.output) / "metrics.json", j.dump(2) + "\n");
 }
 
 int EstimatorNode::Run() {
@@ -386,6 +402,7 @@ int EstimatorNode::Run() {
         if ((in_episode_ && ep.episode_id == episode_.episode_id) ||
             static_cast<int>(ep.episode_id) < episodes_done_)
           continue;
+        if (JoinedLate(ep)) continue;
         StartEpisode(ep);
       } else if (in_episode_ && ep.episode_id == episode_.episode_id) {
         FinishEpisode(ep.steps);

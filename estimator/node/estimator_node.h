@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,9 @@ class EstimatorNode {
   };
 
   void StartEpisode(const bus::Episode& ep);
+  // Off lockstep: the episode started more than 1 s before this process (a restart); it is
+  // skipped (logged once) rather than scored from its remainder.
+  bool JoinedLate(const bus::Episode& ep);
   void FinishEpisode(std::uint32_t steps);
   void TakeInputs();
   // Lockstep: the inputs of an episode whose Episode message has not been read yet are kept
@@ -123,6 +127,8 @@ class EstimatorNode {
   std::uint64_t seq_ = 0, track_seq_ = 0, rejected_ = 0;
   runtime::RejectCounts rejected_by_;  // the inputs of rejected_ refused in TakeInputs and Run
   int episodes_done_ = 0;
+  const std::int64_t started_ns_ = runtime::WallNowNs();
+  std::set<std::uint32_t> late_skipped_;
 };
 
 }  // namespace datri::estimator

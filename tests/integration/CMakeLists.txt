@@ -39,8 +39,15 @@ if(DATRI_WITH_FASTDDS)
   add_test(NAME integration_smoke_direct COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml smoke 145
            --set system.network=direct)
   add_test(NAME integration_stall_channel COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml stall 162)
+  add_test(NAME integration_kill_estimator
+           COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml kill_estimator 163)
+  add_test(NAME integration_late_estimator
+           COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml late_estimator 164)
+  set_property(TEST integration_late_estimator APPEND PROPERTY ENVIRONMENT
+               "DATRI_ESTIMATOR=$<TARGET_FILE:datri-estimator>")
   set_tests_properties(integration_smoke_fastdds integration_kill_agent integration_smoke_direct
-                       integration_stall_channel PROPERTIES LABELS integration TIMEOUT 90)
+                       integration_stall_channel integration_kill_estimator
+                       integration_late_estimator PROPERTIES LABELS integration TIMEOUT 90)
 endif()
 if(DATRI_WITH_CYCLONEDDS)
   add_test(NAME integration_smoke_cyclonedds COMMAND ${_sh} ${_launch} ${_sc}/smoke_cyclonedds.yaml smoke 142)

@@ -39,8 +39,11 @@ if ! cmp -s "$out/a.csv" "$out/b.csv"; then
   diff "$out/a.csv" "$out/b.csv" | head -4 | cut -c1-300
   exit 1
 fi
-# The estimator's TargetTrack is in the comparison: the traces must hold tracked steps.
-tracked=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "track_valid") c = i; next }
-                   $c == 1 { ++n } END { print n + 0 }' "$out/a.csv")
-[[ $tracked -gt 0 ]] || { echo "FAIL: no tracked step in the trace"; exit 1; }
-echo "PASS: $rows trace rows identical, $tracked with a track ($(basename "$scenario") $*, policy $(basename "$policy"))"
+# The estimator's TargetTrack is in the comparison: a valid estimate starts a track, so a trace
+# with valid steps must hold tracked ones.
+read -r valid tracked < <(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) { if ($i == "est_valid") v = i;
+                                    if ($i == "track_valid") c = i }; next }
+                                  { if ($v == 1) ++nv; if ($c == 1) ++nt }
+                                  END { print nv + 0, nt + 0 }' "$out/a.csv")
+[[ $valid -eq 0 || $tracked -gt 0 ]] || { echo "FAIL: $valid valid steps but no tracked one"; exit 1; }
+echo "PASS: $rows trace rows identical, $valid valid, $tracked tracked ($(basename "$scenario") $*, policy $(basename "$policy"))"

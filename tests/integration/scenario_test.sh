@@ -7,6 +7,11 @@
 #               (scenario seed; the same draws, other timing)
 #       channel smoke + delivered latency and drop rate against the configured channel
 #       kill    kill agent 1 mid-run: the launcher must exit non-zero and name agent_1
+#       kill_estimator  kill -9 the estimator after its first episode: the launcher exits
+#               non-zero, and metrics.json (written after every episode) still holds that
+#               episode
+#       late_estimator  a second datri-estimator (DATRI_ESTIMATOR) joins in the middle of
+#               episode 0: it scores episodes 1 and 2 only (no phantom of the one it joined)
 #       stall   stop the channel (SIGSTOP) for 1.5 s in the first episode, at real time: the run
 #               completes, the estimator's held records reach AoI > 1 s and the steps that used
 #               them are flagged stale (metrics.json stale_pct > 0, counted as not valid), and
@@ -39,6 +44,61 @@ if [[ $mode == kill ]]; then
   grep -q "agent_1" "$out/report/report.md" || { echo "FAIL: report does not name agent_1"; exit 1; }
   grep -q "signal" "$out/report/report.md" || { echo "FAIL: report does not give the signal"; exit 1; }
   echo "PASS: launcher exit $rc, agent_1 reported"
+  exit 0
+fi
+
+if [[ $mode == kill_estimator ]]; then
+  "$launcher" "${args[@]}" --set system.episodes=4 >"$out/log" 2>&1 &
+  lpid=$!
+  for _ in $(seq 600); do
+    grep -q "estimator: episode 0 steps" "$out/log" && break
+    sleep 0.1
+  done
+  epid=$(pgrep -P "$lpid" -f -- "datri-estimator" || true)
+  [[ -n $epid ]] || { echo "FAIL: no datri-estimator child"; kill "$lpid"; exit 1; }
+  kill -9 "$epid"
+  wait "$lpid"
+  rc=$?
+  [[ $rc -ne 0 ]] || { echo "FAIL: launcher exited 0 after a killed estimator"; exit 1; }
+  python3 - "$out/metrics.json" <<'PY' || exit 1
+import json, sys
+m = json.load(open(sys.argv[1]))
+ids = [e["episode_id"] for e in m["episodes"]]
+print("episodes in metrics.json after the kill:", ids)
+assert ids and ids[0] == 0 and len(ids) < 4, ids
+PY
+  echo "PASS: launcher exit $rc, finished episodes kept"
+  exit 0
+fi
+
+if [[ $mode == late_estimator ]]; then
+  [[ -n ${DATRI_ESTIMATOR:-} ]] || { echo "FAIL: DATRI_ESTIMATOR not set"; exit 1; }
+  "$launcher" "${args[@]}" --set system.time_scale=1 --set system.episodes=3 >"$out/log" 2>&1 &
+  lpid=$!
+  for _ in $(seq 300); do
+    grep -q "episode 1/3 seed" "$out/log" && break
+    sleep 0.1
+  done
+  sleep 2
+  "$DATRI_ESTIMATOR" --config "$scenario" --set "system.output=$out/late" \
+    --set "system.domain_id=$domain" --set system.time_scale=1 --set system.episodes=3 \
+    "$@" >"$out/late.log" 2>&1 &
+  xpid=$!
+  wait "$lpid"
+  rc=$?
+  for _ in $(seq 100); do kill -0 "$xpid" 2>/dev/null || break; sleep 0.1; done
+  kill "$xpid" 2>/dev/null
+  wait "$xpid"
+  [[ $rc -eq 0 ]] || { echo "FAIL: launcher exit $rc"; tail -20 "$out/log"; exit 1; }
+  grep -q "joined episode 0" "$out/late.log" || { echo "FAIL: no late join logged"; cat "$out/late.log"; exit 1; }
+  python3 - "$out/late/metrics.json" <<'PY' || exit 1
+import json, sys
+m = json.load(open(sys.argv[1]))
+ids = [e["episode_id"] for e in m["episodes"]]
+print("late estimator scored episodes", ids)
+assert ids == [1, 2], ids
+PY
+  echo "PASS: the late estimator scored only whole episodes"
   exit 0
 fi
 
