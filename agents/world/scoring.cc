@@ -1,11 +1,34 @@
 #include "agents/world/scoring.h"
 
 #include <algorithm>
+#include <limits>
 #include <span>
 
 #include "agents/core/record.h"
+#include "channel/core/models.h"
 
 namespace datri::world {
+
+namespace {
+// The smallest bound the automatic rule gives.
+constexpr double kMinAutoStaleS = 0.5;
+}  // namespace
+
+double MeanRecordIntervalS(const EnvConfig& c) {
+  const channel::IntervalModel& m = c.channel.inter_agent.interval;
+  double mean = m.value_s;
+  if (m.model == channel::IntervalKind::kUniform) mean = 0.5 * (m.min_s + m.max_s);
+  if (m.model == channel::IntervalKind::kExponential) mean = m.mean_s;
+  return std::max({mean, m.min_interval_s, c.dt_s});
+}
+
+double StaleBoundS(const EnvConfig& c) {
+  const double b = c.estimator.max_record_age_s;
+  if (b > 0.0) return b;
+  if (b == 0.0) return std::numeric_limits<double>::infinity();
+  return std::max(kMinAutoStaleS,
+                  3.0 * (channel::MeanLatency(c.channel.inter_agent.latency) + MeanRecordIntervalS(c)));
+}
 
 EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
   std::array<estimator::CameraObservation, agents::kMaxAgents> cams;
@@ -20,7 +43,9 @@ EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
       s.max_aoi_s = std::max(s.max_aoi_s, h.aoi_s);
     }
   }
-  s.stale = c.estimator.max_record_age_s > 0.0 && s.max_aoi_s > c.estimator.max_record_age_s;
+  // The automatic bound is never below kMinAutoStaleS, so younger records need no computing it.
+  const double b = c.estimator.max_record_age_s;
+  s.stale = (b > 0.0 || (b < 0.0 && s.max_aoi_s > kMinAutoStaleS)) && s.max_aoi_s > StaleBoundS(c);
   s.detections = k;
   s.estimate = estimator::Triangulate(std::span<const estimator::CameraObservation>(cams.data(), k),
                                       c.estimator, estimator::CovarianceModel::kMultiSource);

@@ -42,12 +42,19 @@ struct StepMetrics {
 struct EstimatorScore {
   estimator::TriangulationResult estimate;
   double max_aoi_s = 0.0;  // the oldest record with a detection among those held (0 if none)
-  bool stale = false;      // max_aoi_s above estimator.max_record_age_s (when that is > 0)
+  bool stale = false;      // max_aoi_s above StaleBoundS
   // The estimate stands: a valid triangulation of records none of which is stale.
   bool Usable() const { return estimate.valid && !stale; }
   int detections = 0;  // held records with a valid detection (rays)
   int not_missed = 0;  // held records whose miss draw did not fall (simulator only)
 };
+
+// The mean interval between two records of one agent at the estimator (the inter-agent
+// link's sampling interval, at least one step).
+double MeanRecordIntervalS(const EnvConfig& c);
+// The age above which a held record makes the estimate stale (estimator.max_record_age_s, or
+// from the link when it is -1); +inf when the bound is off (0).
+double StaleBoundS(const EnvConfig& c);
 
 // `held` has C entries, indexed by agent id.
 EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held);

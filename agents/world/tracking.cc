@@ -23,7 +23,20 @@ struct NewRecord {
 
 }  // namespace
 
-TrackState::TrackState(const EnvConfig& c) : tracker(c.estimator.tracker, c.estimator.sigma) {
+estimator::NoiseSigmas TrackerSigmas(const EnvConfig& c) {
+  estimator::NoiseSigmas s = c.estimator.sigma;
+  const double interval = MeanRecordIntervalS(c);
+  const double memory = c.estimator.tracker.bias_memory_s;
+  auto inflate = [&](double& sigma, double tau_s) {
+    sigma *= std::sqrt(std::max(1.0, std::min(tau_s, memory) / interval));
+  };
+  inflate(s.position, c.pose_noise_correlation.position_s);
+  inflate(s.attitude, c.pose_noise_correlation.attitude_s);
+  inflate(s.gimbal, c.pose_noise_correlation.gimbal_s);
+  return s;
+}
+
+TrackState::TrackState(const EnvConfig& c) : tracker(c.estimator.tracker, TrackerSigmas(c)) {
   Reset();
 }
 

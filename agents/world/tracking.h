@@ -47,6 +47,14 @@ struct TrackState {
   void Reset();
 };
 
+// The tracker's measurement noise: the estimator's budget, with the variance of each camera
+// pose source multiplied by the number of records over which its error stays the same,
+// max(1, min(correlation time, tracker.bias_memory_s) / MeanRecordIntervalS). Such an error does
+// not average out over the records the track fuses; counted as independent it would make the
+// track's covariance far too small. (A bias state per camera would also estimate it; this only
+// keeps the covariance honest.)
+estimator::NoiseSigmas TrackerSigmas(const EnvConfig& c);
+
 // Feeds the step's new records to the tracker (or starts a track from `score`'s valid
 // triangulation) and queries it at t_s. `held` has C entries, indexed by agent id.
 void TrackHeld(const EnvConfig& c, const agents::HeldRecord* held, double t_s,

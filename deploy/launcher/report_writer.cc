@@ -8,6 +8,7 @@
 
 #include "agents/core/base/build_info.h"
 #include "agents/core/base/yaml_config.h"
+#include "agents/world/scoring.h"
 #include "deploy/plot/report_figures.h"
 
 namespace datri::deploy {
@@ -83,7 +84,7 @@ void WriteMetricsTable(std::ostream& md, const RunRecord& run, const nlohmann::j
                   "p50 %.0f ms, p95 %.0f ms, p99 %.0f ms, max %.0f ms; stale steps (a record "
                   "older than %.2f s, counted as not valid) %.2f %%.\n\n",
                   g["p50"].get<double>(), g["p95"].get<double>(), g["p99"].get<double>(),
-                  g["max"].get<double>(), sc.env.estimator.max_record_age_s,
+                  g["max"].get<double>(), world::StaleBoundS(sc.env),
                   a.contains("stale_pct") ? a["stale_pct"]["mean"].get<double>() : 0.0);
     md << line;
   }

@@ -56,6 +56,13 @@ struct TrackerConfig {
   int max_consecutive_gated = 5;  // gated measurements in a row that drop the track; [1, 1000]
   double window_s = 1.0;  // s, out-of-order measurements older than the newest by more than
                           // this are refused as too late; (0, 60]
+  // s, the span of records the track in effect averages. A camera pose error that stays
+  // correlated over longer than one record interval does not average out over that span, so
+  // the world's tracking step (agents/world/tracking.h) counts its variance that many times
+  // (min(correlation time, this) / record interval); 0 treats every record's error as
+  // independent. 0.5 s is where the `paper` world's position NEES comes out consistent (2.6
+  // for the scripted baseline; 9.5 with 0); [0, 60]
+  double bias_memory_s = 0.5;
 
   bool operator==(const TrackerConfig&) const = default;
 };
@@ -70,11 +77,12 @@ struct EstimatorConfig {
                            // camera (z in the camera frame); [0, 1e6]
   NoiseSigmas sigma;       // noise budget of the covariance
   // s, a triangulation that uses a record older than this (AoI at the estimator) is stale and
-  // counts as not valid; 0 turns the bound off. Not in the paper, whose estimates stay valid
-  // however old their records (an outage of a sender kept the last records "valid" for
-  // seconds). The default is five times the inter-agent link's mean latency plus its longest
-  // sampling interval (0.1 s each): an estimate that old misses the target by metres; [0, 60]
-  double max_record_age_s = 0.5;
+  // counts as not valid. Not in the paper, whose estimates stay valid however old their records
+  // (an outage of a sender kept the last records "valid" for seconds). -1 (the default): from
+  // the inter-agent link, three times its mean latency plus its mean sampling interval, at
+  // least 0.5 s (0.5 s at the default link; world::StaleBoundS); 0: no bound, the paper's rule;
+  // [-1, 60]
+  double max_record_age_s = -1.0;
   // true: the estimate is one Gauss-Newton step of the pixel-residual weighted least squares
   // (weights from `sigma`) from the closed-form intersection, an estimate whose first-order
   // covariance is the multi-source one reported; false: the closed-form intersection itself
@@ -109,6 +117,7 @@ void VisitFields(C& c, V& v) {
   v("gate_chi2", c.gate_chi2, Above(0.0, 1e6));
   v("max_consecutive_gated", c.max_consecutive_gated, Range(1, 1000));
   v("window_s", c.window_s, Above(0.0, 60.0));
+  v("bias_memory_s", c.bias_memory_s, Range(0.0, 60.0));
 }
 
 template <ConfigOf<EstimatorConfig> C, class V>
@@ -117,7 +126,7 @@ void VisitFields(C& c, V& v) {
   v("max_condition_number", c.max_condition_number, Range(1.0, 1e15));
   v("min_depth", c.min_depth, Range(0.0, 1e6));
   v("sigma", c.sigma);
-  v("max_record_age_s", c.max_record_age_s, Range(0.0, 60.0));
+  v("max_record_age_s", c.max_record_age_s, Range(-1.0, 60.0));
   v("weighted_refinement", c.weighted_refinement);
   v("covariance_model", c.covariance_model);
   v("tracker", c.tracker);

@@ -12,10 +12,10 @@ inline EstimatorConfig NonDefaultEstimator() {
   c.max_condition_number = 5e3;
   c.min_depth = 0.2;
   c.sigma = {1.5, 0.25, 0.01, 0.004, 3.0, 0.02, 1.5};
-  c.max_record_age_s = 0.75;
+  c.max_record_age_s = 0.75;  // the default is -1 (from the link)
   c.weighted_refinement = false;
   c.covariance_model = CovarianceModel::kAngularOnly;
-  c.tracker = {2.5, 7.0, 1.5, 40.0, 25.0, 4, 0.75};
+  c.tracker = {2.5, 7.0, 1.5, 40.0, 25.0, 4, 0.75, 3.5};
   return c;
 }
 

@@ -122,6 +122,27 @@ TEST(ScoreTrack, NeesIsTheMahalanobisDistanceByHand) {
   EXPECT_FALSE(ScoreTrack(t, Eigen::Vector3d::Zero()).valid);
 }
 
+TEST(TrackerSigmas, CorrelatedPoseErrorsCountOncePerRecordTheyRepeatIn) {
+  EnvConfig c = WorldPreset("paper");
+  c.channel.inter_agent.interval.model = channel::IntervalKind::kUniform;
+  c.channel.inter_agent.interval.min_s = 0.05;
+  c.channel.inter_agent.interval.max_s = 0.15;  // records every 0.1 s on average
+  c.estimator.tracker.bias_memory_s = 0.5;
+  c.pose_noise_correlation = {60.0, 0.2, 0.0};
+  const estimator::NoiseSigmas s = TrackerSigmas(c);
+  EXPECT_DOUBLE_EQ(MeanRecordIntervalS(c), 0.1);
+  // position: min(60, 0.5) / 0.1 = 5 records; attitude: 0.2 / 0.1 = 2; gimbal: white.
+  EXPECT_NEAR(s.position, c.estimator.sigma.position * std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(s.attitude, c.estimator.sigma.attitude * std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(s.gimbal, c.estimator.sigma.gimbal);
+  EXPECT_EQ(s.pixel, c.estimator.sigma.pixel);
+  c.estimator.tracker.bias_memory_s = 0.0;  // every record's error independent
+  EXPECT_EQ(TrackerSigmas(c), c.estimator.sigma);
+  c.channel.inter_agent.interval.min_interval_s = 0.0;
+  c.channel.inter_agent.interval.min_s = c.channel.inter_agent.interval.max_s = 0.001;
+  EXPECT_DOUBLE_EQ(MeanRecordIntervalS(c), c.dt_s) << "never more than one record per step";
+}
+
 // Staleness (estimator.max_record_age_s) on the records a world step left the estimator: the
 // same records with one AoI raised past the bound.
 TEST(ScoreHeld, ARecordOlderThanTheBoundMakesTheEstimateStale) {
@@ -143,10 +164,10 @@ TEST(ScoreHeld, ARecordOlderThanTheBoundMakesTheEstimateStale) {
   }
   const EstimatorScore fresh = ScoreHeld(c, held.data());
   EXPECT_EQ(fresh.max_aoi_s, oldest);
-  EXPECT_LT(oldest, c.estimator.max_record_age_s);
+  EXPECT_LT(oldest, StaleBoundS(c));
   EXPECT_TRUE(fresh.Usable());
 
-  held[1].aoi_s = c.estimator.max_record_age_s + 0.01;
+  held[1].aoi_s = StaleBoundS(c) + 0.01;
   const EstimatorScore old = ScoreHeld(c, held.data());
   EXPECT_TRUE(old.estimate.valid) << "the geometry does not look at ages";
   EXPECT_TRUE(old.stale);
@@ -158,6 +179,21 @@ TEST(ScoreHeld, ARecordOlderThanTheBoundMakesTheEstimateStale) {
 
   c.estimator.max_record_age_s = 0.0;  // the bound off: the paper's rule
   EXPECT_FALSE(ScoreHeld(c, held.data()).stale);
+}
+
+TEST(StaleBound, FromTheLinkOrAsGiven) {
+  EnvConfig c = WorldPreset("paper");
+  ASSERT_EQ(c.estimator.max_record_age_s, -1.0);
+  // Default link: lognormal latency of mean 0.1 s, intervals U[0.033, 0.1] s (mean 0.0665):
+  // 3 (0.1 + 0.0665) = 0.4995, raised to the 0.5 s floor.
+  EXPECT_DOUBLE_EQ(StaleBoundS(c), 0.5);
+  c.channel.inter_agent.latency.model = channel::LatencyKind::kFixed;
+  c.channel.inter_agent.latency.value_s = 0.5;
+  EXPECT_NEAR(StaleBoundS(c), 3.0 * (0.5 + 0.0665), 1e-12);
+  c.estimator.max_record_age_s = 0.2;
+  EXPECT_EQ(StaleBoundS(c), 0.2);
+  c.estimator.max_record_age_s = 0.0;
+  EXPECT_TRUE(std::isinf(StaleBoundS(c)));
 }
 
 }  // namespace
