@@ -115,7 +115,16 @@ bool AgentNode::FollowEpisode(const bus::Episode& ep) {
 
 void AgentNode::ApplyWeights() {
   if (weights_sub_) {
-    for (auto& w : weights_sub_->Take()) pending_weights_ = std::move(w);
+    for (auto& w : weights_sub_->Take()) {
+      // Only the trainer's weights; a foreign sample must not displace a pending genuine one.
+      if (w.header.source_id != runtime::kTrainerNodeId) {
+        rejected_.Add(runtime::RejectReason::kForeignSource);
+        spdlog::warn("agent {}: PolicyWeights version {} from node {}, not the trainer; ignored",
+                     id_, w.version, w.header.source_id);
+        continue;
+      }
+      pending_weights_ = std::move(w);
+    }
   }
   if (!pending_weights_ || !policy_) return;
   runtime::WeightsCheck c = runtime::CheckPolicyWeights(policy_file_, *pending_weights_);

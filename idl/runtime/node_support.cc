@@ -254,6 +254,7 @@ RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t no
   return RejectReason::kNone;
 }
 RejectReason Inspect(const Scenario& s, const bus::TargetState& m, std::int64_t now_ns) {
+  if (m.header.source_id != kTargetNodeId) return RejectReason::kForeignSource;
   if (!Finite(m)) return RejectReason::kNonFinite;
   if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
   return RejectReason::kNone;

@@ -118,6 +118,9 @@ void WriteRecord(const agents::AgentRecord& r, const agents::CameraConfig& camer
 // estimator system.estimator_id ([64, 2^31)), the target this one, above every estimator id, so
 // that only the target's Episode messages carry it.
 inline constexpr std::uint32_t kTargetNodeId = 0x80000000u;
+// Header.source_id of datri-trainer (PolicyWeights), next to the target's: outside the ids of
+// agents and estimators.
+inline constexpr std::uint32_t kTrainerNodeId = 0x80000001u;
 
 // ---- Input checks (bad messages are rejected and counted by the nodes).
 bool Finite(const bus::AgentState& m);
@@ -149,7 +152,8 @@ std::int64_t HeldStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_
 
 // Why a received sample cannot be used (kNone: it can), checked in this order: a non-finite
 // value (Finite), a generation stamp from the future (PlausibleStamp), for an AgentState a q_WB
-// that is not a unit quaternion. Ids and episodes are the node's to check.
+// that is not a unit quaternion; a TargetState is first checked to come from the target
+// (kTargetNodeId). Ids and episodes are the node's to check.
 RejectReason Inspect(const Scenario& s, const bus::AgentState& m, std::int64_t now_ns);
 RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t now_ns);
 RejectReason Inspect(const Scenario& s, const bus::TargetState& m, std::int64_t now_ns);

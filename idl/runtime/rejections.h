@@ -28,6 +28,7 @@ enum class RejectReason : std::uint8_t {
   kUnknownVersion,       // a Transition of a policy version the trainer never published
   kBadSize,              // a Transition whose obs or global_state has the wrong size
   kActionRange,          // a Transition whose action lies outside [-1, 1]
+  kForeignSource,        // a TargetState not from the target, PolicyWeights not from the trainer
   kCount
 };
 
@@ -37,7 +38,7 @@ constexpr std::string_view RejectReasonName(RejectReason r) {
       "bad_quaternion", "bad_id",          "other_episode",
       "bad_step",       "foreign_episode", "inconsistent_episode",
       "policy_weights", "no_log_prob",     "unknown_version",
-      "bad_size",       "action_range"};
+      "bad_size",       "action_range",    "foreign_source"};
   return kNames[static_cast<std::size_t>(r)];
 }
 

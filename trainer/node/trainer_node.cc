@@ -25,7 +25,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-constexpr std::uint32_t kTrainerNodeId = 200;
 
 bool AllFinite(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
@@ -183,7 +182,7 @@ bool TrainerNode::ToSequence(std::vector<bus::Transition>& steps, AgentSequence*
 void TrainerNode::Publish(bus::TopicPublisher<bus::PolicyWeights>& pub) {
   const agents::PolicyFile f = trainer_->MakePolicyFile();
   bus::PolicyWeights w;
-  w.header = {kTrainerNodeId, weights_seq_++, runtime::WallNowNs()};
+  w.header = {runtime::kTrainerNodeId, weights_seq_++, runtime::WallNowNs()};
   w.version = static_cast<std::uint64_t>(f.policy_version);
   w.config_hash = f.config_hash;
   for (const auto& t : f.tensors) {

@@ -94,9 +94,13 @@ TEST(Inspect, NamesTheFirstReasonInOrder) {
   EXPECT_EQ(Inspect(s, d, kNow), RejectReason::kFutureStamp);
   bus::TargetState t;
   t.header.gen_time_ns = kNow;
+  EXPECT_EQ(Inspect(s, t, kNow), RejectReason::kForeignSource) << "source 0 is agent 0";
+  t.header.source_id = runtime::kTargetNodeId;
   EXPECT_EQ(Inspect(s, t, kNow), RejectReason::kNone);
   t.v_W[2] = NAN;
   EXPECT_EQ(Inspect(s, t, kNow), RejectReason::kNonFinite);
+  t.header.source_id = runtime::kTrainerNodeId;
+  EXPECT_EQ(Inspect(s, t, kNow), RejectReason::kForeignSource) << "the identity comes first";
 }
 
 TEST(RejectCounts, TotalAndBreakdownByName) {
