@@ -206,7 +206,7 @@ TraceRow MakeTraceRow(const World& w, int episode, const float* rewards) {
   r.p_track = t.p_W;
   r.v_track = t.v_W;
   r.track_sqrt_trace_m = std::sqrt(std::max(0.0, t.cov(0, 0) + t.cov(1, 1) + t.cov(2, 2)));
-  r.track_error_m = t.valid ? (t.p_W - w.target().p_W).norm() : 0.0;
+  r.track_error_m = w.last_step().track_error_m;
   r.has_reward = rewards != nullptr;
   r.terminated = w.step() > 0 && w.last_step().end != EndReason::kNone &&
                  w.last_step().end != EndReason::kTruncated;

@@ -113,33 +113,18 @@ void TargetTracker::Replay(int k) {
   for (int i = k; i < count_; ++i) {
     const Entry& before = i > 0 ? At(i - 1) : anchor_;
     Entry& e = At(i);
-    e.x = before.x;
-    e.P = before.P;
-    e.t_state = before.t_state;
-    e.gated_run = before.gated_run;
-    e.applied = before.applied;
-    e.used = false;
     Vector6d x = before.x;
     Matrix6d P = before.P;
     PredictConstantVelocity(e.t_s - before.t_state, config_.accel_psd, x, P);
-    switch (Update(e.cam, sigma_, config_.gate_chi2, x, P)) {
-      case UpdateResult::kApplied:
-        e.x = x;
-        e.P = P;
-        e.t_state = e.t_s;
-        e.gated_run = 0;
-        ++e.applied;
-        e.used = true;
-        e.gated = false;
-        break;
-      case UpdateResult::kGated:
-        ++e.gated_run;
-        e.gated = true;
-        break;
-      case UpdateResult::kInvalid:
-        e.gated = false;
-        break;
-    }
+    const UpdateResult r = Update(e.cam, sigma_, config_.gate_chi2, x, P);
+    e.used = r == UpdateResult::kApplied;
+    e.gated = r == UpdateResult::kGated;
+    // A refused measurement leaves the filter and its counters as they were before it.
+    e.x = e.used ? x : before.x;
+    e.P = e.used ? P : before.P;
+    e.t_state = e.used ? e.t_s : before.t_state;
+    e.applied = before.applied + (e.used ? 1 : 0);
+    e.gated_run = e.used ? 0 : before.gated_run + (e.gated ? 1 : 0);
   }
 }
 

@@ -27,6 +27,17 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 args=(--config "$scenario" --set "system.output=$out" --set "system.domain_id=$domain" "$@")
 
+# wait_for_log PATTERN TENTHS: until the launcher's log holds PATTERN, at most TENTHS x 0.1 s.
+wait_for_log() {
+  for _ in $(seq "$2"); do
+    grep -q "$1" "$out/log" && return 0
+    sleep 0.1
+  done
+  return 1
+}
+# child_of PID NAME: the pid of PID's child whose command line matches NAME, or nothing.
+child_of() { pgrep -P "$1" -f -- "$2" || true; }
+
 if [[ $mode == kill ]]; then
   "$launcher" "${args[@]}" --set system.episodes=3 >"$out/log" 2>&1 &
   lpid=$!
@@ -50,11 +61,8 @@ fi
 if [[ $mode == kill_estimator ]]; then
   "$launcher" "${args[@]}" --set system.episodes=4 >"$out/log" 2>&1 &
   lpid=$!
-  for _ in $(seq 600); do
-    grep -q "estimator: episode 0 steps" "$out/log" && break
-    sleep 0.1
-  done
-  epid=$(pgrep -P "$lpid" -f -- "datri-estimator" || true)
+  wait_for_log "estimator: episode 0 steps" 600
+  epid=$(child_of "$lpid" datri-estimator)
   [[ -n $epid ]] || { echo "FAIL: no datri-estimator child"; kill "$lpid"; exit 1; }
   kill -9 "$epid"
   wait "$lpid"
@@ -75,10 +83,7 @@ if [[ $mode == late_estimator ]]; then
   [[ -n ${DATRI_ESTIMATOR:-} ]] || { echo "FAIL: DATRI_ESTIMATOR not set"; exit 1; }
   "$launcher" "${args[@]}" --set system.time_scale=1 --set system.episodes=3 >"$out/log" 2>&1 &
   lpid=$!
-  for _ in $(seq 300); do
-    grep -q "episode 1/3 seed" "$out/log" && break
-    sleep 0.1
-  done
+  wait_for_log "episode 1/3 seed" 300
   sleep 2
   "$DATRI_ESTIMATOR" --config "$scenario" --set "system.output=$out/late" \
     --set "system.domain_id=$domain" --set system.time_scale=1 --set system.episodes=3 \
@@ -105,11 +110,8 @@ fi
 if [[ $mode == stall ]]; then
   "$launcher" "${args[@]}" --set system.time_scale=1 --set system.episodes=2 >"$out/log" 2>&1 &
   lpid=$!
-  for _ in $(seq 300); do
-    grep -q "episode 1/2 seed" "$out/log" && break
-    sleep 0.1
-  done
-  cpid=$(pgrep -P "$lpid" -f -- "datri-channel" || true)
+  wait_for_log "episode 1/2 seed" 300
+  cpid=$(child_of "$lpid" datri-channel)
   [[ -n $cpid ]] || { echo "FAIL: no datri-channel child"; kill "$lpid"; exit 1; }
   sleep 1.5
   kill -STOP "$cpid"
