@@ -1,5 +1,6 @@
 #include "agents/node/agent_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <thread>
@@ -113,6 +114,16 @@ bool AgentNode::FollowEpisode(const bus::Episode& ep) {
   return false;
 }
 
+bool AgentNode::JoinedLate(const bus::Episode& ep) {
+  if (sc_.system.lockstep) return false;
+  if (late_skipped_.count(ep.episode_id) > 0) return true;
+  if (ep.start_time_ns + 1'000'000'000 >= started_ns_) return false;
+  late_skipped_.insert(ep.episode_id);
+  spdlog::warn("agent {}: joined episode {} {:.1f} s after its start; sitting it out", id_,
+               ep.episode_id, (started_ns_ - ep.start_time_ns) * 1e-9);
+  return true;
+}
+
 void AgentNode::ApplyWeights() {
   if (weights_sub_) {
     for (auto& w : weights_sub_->Take()) {
@@ -160,6 +171,7 @@ void AgentNode::StartEpisode(const bus::Episode& ep) {
   held_ = {};
   for (auto& p : pairing_) p.Clear();
   truth_.clear();
+  pruned_ = {};
   announced_.clear();
   arrived_.clear();
   lost_s_ = {};
@@ -294,14 +306,14 @@ bool AgentNode::LockstepComplete(std::uint32_t step) const {
 // Teammate j's true state at `step`: that step's when it is in, else the latest before it.
 const AgentState& AgentNode::MateTruth(int j, std::uint32_t step) const {
   static const AgentState kNone{};
-  const AgentState* best = &kNone;
+  const AgentState* best = pruned_.has_state[j] ? &pruned_.state[j] : &kNone;
   for (auto it = truth_.begin(); it != truth_.end() && it->first <= step; ++it)
     if (it->second.has_state[j]) best = &it->second.state[j];
   return *best;
 }
 
 bool AgentNode::MateDetValid(int j, std::uint32_t step) const {
-  bool valid = true;  // a teammate never heard of is not declared lost
+  bool valid = !pruned_.has_det[j] || pruned_.det[j].valid;  // one never heard of is not lost
   for (auto it = truth_.begin(); it != truth_.end() && it->first <= step; ++it)
     if (it->second.has_det[j]) valid = it->second.det[j].valid;
   return valid;
@@ -424,7 +436,17 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
     PublishTransition(ts, r, o.failed(), o.truncated());
   }
   // Steps before this one are no longer needed for the outcome or the lockstep barrier.
-  truth_.erase(truth_.begin(), truth_.lower_bound(ts.step));
+  for (auto it = truth_.begin(); it != truth_.end() && it->first < ts.step; it = truth_.erase(it))
+    for (int j = 0; j < n_; ++j) {
+      if (it->second.has_state[j]) {
+        pruned_.state[j] = it->second.state[j];
+        pruned_.has_state[j] = true;
+      }
+      if (it->second.has_det[j]) {
+        pruned_.det[j] = it->second.det[j];
+        pruned_.has_det[j] = true;
+      }
+    }
   announced_.erase(announced_.begin(), announced_.upper_bound(ts.step));
   arrived_.erase(arrived_.begin(), arrived_.upper_bound(ts.step));
 
@@ -515,9 +537,13 @@ int AgentNode::Run() {
           continue;
         }
         if (static_cast<int>(ep.episode_id) < episodes_done_) continue;  // history replay
+        if (JoinedLate(ep)) continue;
         StartEpisode(ep);
         last_ready = Clock::now();
         idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
+      } else if (!in_episode_ && late_skipped_.count(ep.episode_id) > 0) {
+        episodes_done_ = std::max(episodes_done_, static_cast<int>(ep.episode_id) + 1);
+        if (episodes_done_ >= sc_.system.episodes) return 0;
       } else if (in_episode_ && ep.episode_id == episode_.episode_id) {
         in_episode_ = false;
         episodes_done_ = static_cast<int>(ep.episode_id) + 1;

@@ -37,6 +37,11 @@
 // episode from V(s_k). Teammates' true state and detection are those of step k when they are in
 // (always in lockstep), else the latest held. These truth inputs feed only the outcome, the
 // reward's safety terms and global_state, never the observation.
+//
+// An episode that started more than 1 s before this process (off lockstep: a restart; Episode
+// is transient-local) is not joined: the agent's dynamics state went with the process that
+// crashed, so it sits that episode out (publishing nothing, reporting no transition of it) and
+// joins the next one. It keeps nothing else between episodes, so --resume changes nothing.
 #pragma once
 
 #include <array>
@@ -45,6 +50,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "agents/core/base/rng.h"
@@ -107,6 +113,8 @@ class AgentNode {
   void Drop(std::uint32_t episode, runtime::RejectReason why);
   // False (and counted) for an Episode message the gate refuses.
   bool FollowEpisode(const bus::Episode& ep);
+  // The episode began well before this process did (see the top): it is sat out.
+  bool JoinedLate(const bus::Episode& ep);
 
   const runtime::Scenario& sc_;
   const int id_;
@@ -146,6 +154,11 @@ class AgentNode {
   std::array<std::array<Held, kMaxAgents>, 2> held_{};  // [path][agent]: noisy, clean
   runtime::RecordPairing pairing_[2];                   // link (or direct) halves per path
   std::map<std::uint32_t, StepTruth> truth_;            // by step
+  // Each teammate's newest state and detection among the steps pruned from truth_: the latest
+  // held when its sample of the current step is late or lost (wall clock). Without it a
+  // teammate whose state of step k is not in yet had no position at all, and the outcome took
+  // the origin for it (out of bounds: the agent ended its episode at once, the target did not).
+  StepTruth pruned_;
   std::map<std::uint32_t, std::uint32_t> announced_;    // lockstep: step -> StepDone.released
   std::map<std::uint32_t, std::array<std::uint32_t, 4>> arrived_;  // lockstep: step -> link
                                                                    // messages per topic
@@ -165,6 +178,8 @@ class AgentNode {
   std::uint64_t boundary_ = 0;  // well-formed messages of the neighbouring episode (dropped,
                                 // not counted as rejected)
   int episodes_done_ = 0;
+  const std::int64_t started_ns_ = runtime::WallNowNs();
+  std::set<std::uint32_t> late_skipped_;  // episodes under way when this process started
 };
 
 }  // namespace datri::agents

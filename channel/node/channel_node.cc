@@ -239,8 +239,20 @@ void ChannelNode::PublishStats() {
   }
 }
 
+void ChannelNode::Resume() {
+  namespace fs = std::filesystem;
+  const fs::path out = sc_.system.output;
+  if (!fs::exists(out / "channel.json")) return;
+  int k = 1;
+  while (fs::exists(out / ("channel." + std::to_string(k) + ".json"))) ++k;
+  fs::rename(out / "channel.json", out / ("channel." + std::to_string(k) + ".json"));
+  restarts_ = k;
+  spdlog::info("channel: resumed; the statistics before the restart are in channel.{}.json", k);
+}
+
 void ChannelNode::WriteReport() const {
   nlohmann::json j;
+  j["restarts"] = restarts_;
   j["added_latency_wall_ms"] = {{"p50", Pct(added_latency_ns_, 50) * 1e-6},
                                 {"p99", Pct(added_latency_ns_, 99) * 1e-6},
                                 {"n", added_latency_ns_.size()}};

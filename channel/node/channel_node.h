@@ -20,7 +20,10 @@
 // mode a 0.25 ms loop releases due packets; in lockstep (system.lockstep) step k is offered and
 // released once every agent's record of step k is in, then a StepDone per receiver announces how
 // many packets it was sent. Added latency = wall release time - scheduled release time; p50/p99
-// are logged at exit and written to <output>/channel.json with the per-link totals.
+// are logged at exit and written to <output>/channel.json with the per-link totals (atomically,
+// after every episode). After a crash, datri-channel --resume keeps the earlier file as
+// channel.<k>.json (k = 1, 2, ...: one per earlier run of the process; its latency samples
+// cannot be merged) and relays the running episode from where it is.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +42,8 @@ namespace datri::channel {
 class ChannelNode {
  public:
   ChannelNode(const runtime::Scenario& scenario, bus::Bus& bus);
+  // After a crash: keeps <output>/channel.json as channel.<k>.json (see the top).
+  void Resume();
   int Run();
 
  private:
@@ -56,6 +61,8 @@ class ChannelNode {
     double aoi_sum = 0.0;
     std::uint64_t aoi_n = 0;
   };
+
+  int restarts_ = 0;
 
   void AddLink(std::uint32_t src, std::uint32_t dst);
   void StartEpisode(const bus::Episode& ep);

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
     const auto scenario = datri::runtime::LoadScenario(args.scenario, args.overrides);
     auto bus = datri::runtime::MakeNodeBus(scenario, "channel");
     datri::channel::ChannelNode node(scenario, *bus);
+    if (args.resume) node.Resume();
     return node.Run();
   });
 }

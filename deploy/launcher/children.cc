@@ -1,5 +1,6 @@
 #include "deploy/launcher/children.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -53,6 +54,20 @@ void StartChild(Child& c, std::uint32_t domain_id) {
   c.output_fd = pipe_fd[0];
   c.pid = pid;
   spdlog::info("started {} (pid {}, {})", c.name, pid, c.dds);
+}
+
+void RestartChild(Child& c, std::uint32_t domain_id) {
+  if (c.body) throw std::logic_error("a node thread cannot be restarted: " + c.name);
+  if (c.output_fd >= 0) close(c.output_fd);
+  c.output_fd = -1;
+  c.output_tail.clear();
+  c.exited = false;
+  c.status = 0;
+  c.pid = -1;
+  if (std::find(c.argv.begin(), c.argv.end(), "--resume") == c.argv.end())
+    c.argv.push_back("--resume");
+  ++c.restarts;
+  StartChild(c, domain_id);
 }
 
 bool PollChild(Child& c) {

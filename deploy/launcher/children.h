@@ -29,10 +29,15 @@ struct Child {
   int status = 0;  // waitpid status (a thread's exit code encoded the same way)
   int output_fd = -1;       // a process: the read end of its stdout + stderr pipe
   std::string output_tail;  // what came after its last newline
+  int restarts = 0;         // times RestartChild started it again
 };
 
 // Starts `c`; a process gets DATRI_DDS (its vendor) and DATRI_DDS_DOMAIN in its environment.
 void StartChild(Child& c, std::uint32_t domain_id);
+// Starts again a process `c` that has ended (its output read to the end), with --resume so that
+// it continues its results and rejoins the run (idl/runtime/node_support.h, NodeArgs::resume).
+// A thread cannot be restarted: throws std::logic_error.
+void RestartChild(Child& c, std::uint32_t domain_id);
 // True once `c` has ended (then c.exited and c.status are set); never blocks.
 bool PollChild(Child& c);
 // Asks `c` to stop: SIGTERM to a process, the stop flag (as a signal sets it) for a thread.

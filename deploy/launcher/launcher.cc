@@ -101,8 +101,10 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   const fs::path out = sc.system.output;
   const fs::path report = o.report_dir.empty() ? out / "report" : fs::path(o.report_dir);
   fs::create_directories(out);
-  fs::remove(out / "metrics.json");
-  fs::remove(out / "channel.json");
+  // A fresh run: nothing a restarted process could mistake for this run's results.
+  for (const fs::path f : {"metrics.json", "channel.json", "target.json"}) fs::remove(out / f);
+  for (int k = 1; fs::exists(out / ("channel." + std::to_string(k) + ".json")); ++k)
+    fs::remove(out / ("channel." + std::to_string(k) + ".json"));
 
   std::vector<Child> children;
   auto add = [&](const std::string& name, const std::string& bin, std::vector<std::string> extra,
@@ -173,6 +175,11 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   bool stopping = false;
   auto stop_deadline = Clock::time_point::max();
   std::vector<std::string> failures;
+  std::vector<RestartEvent> restarts;
+  const bool supervise = sc.system.restart == runtime::Restart::kOnFailure;
+  if (supervise && in_process)
+    spdlog::warn("system.restart: on-failure restarts processes; with --dds inproc the nodes are "
+                 "threads, and a failed one stops the run");
 
   auto terminate_all = [&](const char* why) {
     if (stopping) return;
@@ -198,7 +205,20 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
       // 130: stopped, by us or by the same Ctrl-C (a thread sees the flag before this loop).
       const bool stopped_by_us = (stopping || runtime::StopRequested()) && WIFEXITED(status) &&
                                  WEXITSTATUS(status) == 130;
+      if (!ok && !stopped_by_us && supervise && !in_process && !stopping &&
+          c.restarts < sc.system.max_restarts) {
+        const double at_s = std::chrono::duration<double>(Clock::now() - started).count();
+        const std::int64_t ep = seen_episode ? static_cast<std::int64_t>(episode) : -1;
+        restarts.push_back({c.name, DescribeStatus(status), at_s, ep, c.restarts + 1});
+        spdlog::warn("{} failed ({}) at {:.1f} s, episode {}; restarting it ({} of {})", c.name,
+                     DescribeStatus(status), at_s, ep, c.restarts + 1, sc.system.max_restarts);
+        RestartChild(c, static_cast<std::uint32_t>(sc.system.domain_id));
+        all_done = false;
+        continue;
+      }
       if (!ok && !stopped_by_us) {
+        if (supervise && c.restarts >= sc.system.max_restarts)
+          spdlog::error("{}: restart budget spent ({} restarts)", c.name, c.restarts);
         failures.push_back(c.name + " (" + DescribeStatus(status) + ")");
         spdlog::error("{} failed: {}", c.name, DescribeStatus(status));
         terminate_all("a process failed");
@@ -270,7 +290,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
     spdlog::info("trace: {} ({} rows)", o.trace_csv, trace->rows());
   }
 
-  const bool has_metrics = WriteReport({o, sc, out, report, children, failures,
+  const bool has_metrics = WriteReport({o, sc, out, report, children, failures, restarts,
                                          trace ? &*trace : nullptr});
   if (!failures.empty()) {
     for (const auto& f : failures) spdlog::error("process failed: {}", f);

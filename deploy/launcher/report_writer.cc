@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
@@ -90,8 +92,50 @@ void WriteMetricsTable(std::ostream& md, const RunRecord& run, const nlohmann::j
   }
 }
 
+// The run's episodes that metrics.json does not hold (a crash or restart of the estimator).
+std::vector<int> MissingEpisodes(const RunRecord& run, const nlohmann::json& metrics) {
+  std::vector<bool> scored(static_cast<std::size_t>(run.scenario.system.episodes), false);
+  if (metrics.is_object() && metrics.contains("episodes"))
+    for (const auto& e : metrics["episodes"]) {
+      const int id = e.value("episode_id", -1);
+      if (id >= 0 && id < static_cast<int>(scored.size())) scored[static_cast<std::size_t>(id)] = true;
+    }
+  std::vector<int> missing;
+  for (std::size_t i = 0; i < scored.size(); ++i)
+    if (!scored[i]) missing.push_back(static_cast<int>(i));
+  return missing;
+}
+
+void WriteRestarts(std::ostream& md, const RunRecord& run, const std::vector<int>& missing,
+                   const nlohmann::json& metrics) {
+  if (run.restarts.empty() && (missing.empty() || !metrics.is_object())) return;
+  md << "## Failures and restarts\n\n";
+  for (const auto& r : run.restarts) {
+    const std::string when =
+        r.episode < 0 ? "before the first episode" : "in episode " + std::to_string(r.episode);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "- %s failed (%s) %.1f s after the launch, %s; restarted (%d of %d)\n",
+                  r.name.c_str(), r.status.c_str(), r.at_s, when.c_str(), r.restart,
+                  run.scenario.system.max_restarts);
+    md << line;
+  }
+  if (!missing.empty()) {
+    md << "\nEpisodes without metrics (" << missing.size() << " of "
+       << run.scenario.system.episodes << "):";
+    for (int id : missing) md << " " << id;
+    md << ". An estimator that joins an episode under way does not score it; the table above "
+          "covers the others.\n";
+  }
+  md << "\n";
+}
+
 void WriteChannelTable(std::ostream& md, const nlohmann::json& channel) {
   if (!channel.is_object()) return;
+  if (channel.value("restarts", 0) > 0)
+    md << "The channel was restarted " << channel["restarts"].get<int>()
+       << " time(s); the table covers the time since its last start (the earlier statistics are "
+          "in channel.1.json, ...).\n\n";
   md << "Channel added latency (wall): p50 "
      << channel["added_latency_wall_ms"]["p50"].get<double>() << " ms, p99 "
      << channel["added_latency_wall_ms"]["p99"].get<double>() << " ms\n\n"
@@ -133,8 +177,15 @@ bool WriteReport(const RunRecord& run) {
   j["channel"] = ReadJson(run.output / "channel.json");
   for (const Child& c : run.children)
     j["processes"].push_back(
-        {{"name", c.name}, {"dds", c.dds}, {"status", DescribeStatus(c.status)}});
+        {{"name", c.name}, {"dds", c.dds}, {"status", DescribeStatus(c.status)},
+         {"restarts", c.restarts}});
   j["failures"] = run.failures;
+  j["restarts"] = nlohmann::json::array();
+  for (const auto& r : run.restarts)
+    j["restarts"].push_back({{"name", r.name}, {"status", r.status}, {"at_s", r.at_s},
+                             {"episode", r.episode}, {"restart", r.restart}});
+  const std::vector<int> missing = MissingEpisodes(run, j["metrics"]);
+  j["episodes_missing"] = missing;
   j["figures"] = nlohmann::json::array();
   for (const auto& f : figures) j["figures"].push_back(f.path);
   std::ofstream(run.report / "report.json") << j.dump(2) << "\n";
@@ -144,6 +195,7 @@ bool WriteReport(const RunRecord& run) {
   md << "# datri run: " << run.options.scenario << "\n\n" << BuildInfoText() << "\n\n"
      << world::SummarizeEnvConfig(sc.env) << "\n\n";
   WriteMetricsTable(md, run, j["metrics"]);
+  WriteRestarts(md, run, missing, j["metrics"]);
   WriteChannelTable(md, j["channel"]);
   WriteFigureLinks(md, figures, !run.options.trace_csv.empty());
   for (const auto& f : run.failures) md << "\nFAILED: " << f << "\n";

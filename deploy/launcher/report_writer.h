@@ -2,7 +2,8 @@
 // statistics, processes, figures), scenario.yaml (the scenario as run), trace.csv (the run's
 // per-step trace, when one was collected), training_progress.jsonl (datri-trainer's updates, with
 // online training), figures/ (datri_plot, when gnuplot is installed; a run never fails for want
-// of it) and report.md, which links the figures.
+// of it) and report.md, which links the figures. The report says which processes were restarted
+// (when and in which episode) and which of the run's episodes have no metrics.
 #pragma once
 
 #include <filesystem>
@@ -20,6 +21,15 @@ namespace datri::deploy {
 // enough for per-timestep means of a short run, bounded memory for a long one.
 inline constexpr int kReportTraceEpisodes = 20;
 
+// A failure datri-launch recovered from by restarting the process (system.restart: on-failure).
+struct RestartEvent {
+  std::string name;
+  std::string status;         // how the process ended (DescribeStatus)
+  double at_s = 0.0;          // seconds after the launch
+  std::int64_t episode = -1;  // the episode under way or last seen (-1: before the first)
+  int restart = 0;            // 1 for the process's first restart
+};
+
 struct RunRecord {
   const LaunchOptions& options;
   const runtime::Scenario& scenario;
@@ -27,6 +37,7 @@ struct RunRecord {
   std::filesystem::path report;  // the report folder
   const std::vector<Child>& children;
   const std::vector<std::string>& failures;
+  const std::vector<RestartEvent>& restarts;
   const TraceCollector* trace = nullptr;  // null: no trace collected
 };
 

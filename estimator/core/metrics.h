@@ -62,6 +62,8 @@ struct EpisodeMetrics {
   double track_rmse_tri_m = 0.0;
   double track_nees_mean = 0.0;
   double track_nees_in95_pct = 0.0;
+
+  bool operator==(const EpisodeMetrics&) const = default;
 };
 
 // Accumulates one episode at a time; Add is allocation-free.

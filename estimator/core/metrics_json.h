@@ -22,4 +22,11 @@ nlohmann::json SummaryJson(const MetricSummary& s);
 // Expects a summary made with the bounds above (MetricsAggregator::Summarize()).
 nlohmann::json AggregateJson(const AggregateMetrics& a);
 
+// One episode's metrics, every field (metrics.json's "episodes" entries, less the episode id).
+nlohmann::json EpisodeJson(const EpisodeMetrics& m);
+// The inverse of EpisodeJson, so that a restarted estimator continues the run's metrics.json
+// (EpisodeFromJson(EpisodeJson(m)) == m). Throws std::runtime_error naming a missing or
+// mistyped key.
+EpisodeMetrics EpisodeFromJson(const nlohmann::json& j);
+
 }  // namespace datri::estimator

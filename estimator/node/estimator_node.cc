@@ -1,5 +1,6 @@
 #include "estimator/node/estimator_node.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -60,6 +61,29 @@ void EstimatorNode::StartEpisode(const bus::Episode& ep) {
 void EstimatorNode::Reject(runtime::RejectReason why) {
   ++rejected_;
   rejected_by_.Add(why);
+}
+
+void EstimatorNode::Resume() {
+  const std::filesystem::path path = std::filesystem::path(sc_.system.output) / "metrics.json";
+  if (!std::filesystem::exists(path)) {
+    spdlog::info("estimator: --resume, but no {} yet; starting fresh", path.string());
+    return;
+  }
+  nlohmann::json j;
+  try {
+    std::ifstream in(path);
+    j = nlohmann::json::parse(in);
+    for (const auto& row : j.at("episodes")) {
+      agg_.Add(EpisodeFromJson(row));
+      episode_ids_.push_back(row.at("episode_id").get<std::uint32_t>());
+    }
+    restarts_ = j.value("restarts", 0) + 1;
+  } catch (const std::exception& e) {
+    throw std::runtime_error("--resume: cannot continue " + path.string() + ": " + e.what());
+  }
+  if (!episode_ids_.empty()) episodes_done_ = static_cast<int>(episode_ids_.back()) + 1;
+  spdlog::info("estimator: resumed {} with {} finished episodes (restart {})", path.string(),
+               episode_ids_.size(), restarts_);
 }
 
 bool EstimatorNode::JoinedLate(const bus::Episode& ep) {
@@ -346,20 +370,9 @@ void EstimatorNode::WriteMetrics() const {
   nlohmann::json j;
   j["episodes"] = nlohmann::json::array();
   for (std::size_t e = 0; e < agg_.episodes().size(); ++e) {
-    const EpisodeMetrics& m = agg_.episodes()[e];
-    j["episodes"].push_back({{"episode_id", episode_ids_[e]}, {"steps", m.steps},
-                             {"valid_steps", m.valid_steps}, {"visible_steps", m.visible_steps},
-                             {"has_rmse", m.has_rmse}, {"rmse_m", m.rmse_m},
-                             {"tri_valid_pct", m.tri_valid_pct}, {"visibility_pct", m.visibility_pct},
-                             {"converged", m.converged}, {"convergence_steps", m.convergence_steps},
-                             {"collision_events", m.collision_events},
-                             {"collisions_pct", m.collisions_pct}, {"track_loss", m.track_loss},
-                             {"stale_pct", m.stale_pct},
-                             {"track_valid_pct", m.track_valid_pct},
-                             {"has_track_rmse", m.has_track_rmse}, {"track_rmse_m", m.track_rmse_m},
-                             {"track_rmse_tri_m", m.track_rmse_tri_m},
-                             {"track_nees_mean", m.track_nees_mean},
-                             {"track_nees_in95_pct", m.track_nees_in95_pct}});
+    nlohmann::json row = EpisodeJson(agg_.episodes()[e]);
+    row["episode_id"] = episode_ids_[e];
+    j["episodes"].push_back(std::move(row));
   }
   j["aggregate"] = AggregateJson(agg_.Summarize(kSummaryLoPct, kSummaryHiPct));
   AddBuildInfo(j);
@@ -369,6 +382,7 @@ void EstimatorNode::WriteMetrics() const {
                            {"p95", aoi_hist_.PercentileMs(95)},
                            {"p99", aoi_hist_.PercentileMs(99)},
                            {"max", aoi_hist_.max_ms()}};
+  j["restarts"] = restarts_;
   j["rejected_inputs"] = rejected_;
   j["rejected_inputs_by_reason"] = RejectedByReason();
   j["env"] = world::SummarizeEnvConfig(sc_.env);
@@ -407,6 +421,10 @@ int EstimatorNode::Run() {
       } else if (in_episode_ && ep.episode_id == episode_.episode_id) {
         FinishEpisode(ep.steps);
         episodes_done_ = static_cast<int>(ep.episode_id) + 1;
+        done = episodes_done_ >= sc_.system.episodes;
+      } else if (!in_episode_ && late_skipped_.count(ep.episode_id) > 0) {
+        // The end of the episode it joined late: the run may end with it.
+        episodes_done_ = std::max(episodes_done_, static_cast<int>(ep.episode_id) + 1);
         done = episodes_done_ >= sc_.system.episodes;
       }
       idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);

@@ -20,8 +20,10 @@
 // Step k (k >= 1) is scored with the world's rules (world::ScoreHeld, world::ScoreStep,
 // world::CountCollisions) once its truth (target and every agent) is in: tri valid, visible =
 // >= 2 held detections, error, collisions; estimator::EpisodeAccumulator per episode and
-// MetricsAggregator over the run, written to <output>/metrics.json at the end. In lockstep step k
-// is scored once the channel's StepDone of step k and every packet it announces are in.
+// MetricsAggregator over the run, written atomically to <output>/metrics.json after every
+// episode (a crash loses at most the episode under way; --resume continues the file). In
+// lockstep step k is scored once the channel's StepDone of step k and every packet it announces
+// are in.
 #pragma once
 
 #include <array>
@@ -47,6 +49,12 @@ namespace datri::estimator {
 class EstimatorNode {
  public:
   EstimatorNode(const runtime::Scenario& scenario, bus::Bus& bus);
+  // After a crash of this process (datri-estimator --resume): the finished episodes of
+  // <output>/metrics.json are kept and the next ones appended, so the file still describes the
+  // whole run; the AoI percentiles and rejection counts restart with the process, and
+  // "restarts" counts the resumptions. The episode under way when it joins is skipped
+  // (JoinedLate). A missing file is a fresh start; an unreadable one is an error.
+  void Resume();
   int Run();
 
  private:
@@ -127,6 +135,7 @@ class EstimatorNode {
   std::uint64_t seq_ = 0, track_seq_ = 0, rejected_ = 0;
   runtime::RejectCounts rejected_by_;  // the inputs of rejected_ refused in TakeInputs and Run
   int episodes_done_ = 0;
+  int restarts_ = 0;
   const std::int64_t started_ns_ = runtime::WallNowNs();
   std::set<std::uint32_t> late_skipped_;
 };

@@ -267,6 +267,9 @@ void AddNodeOptions(CLI::App& app, NodeArgs& args) {
   app.add_option("--set", args.overrides, "override a scenario field: key.path=value (repeatable)");
   app.add_option("--log-level", args.log_level, "trace|debug|info|warn|error|critical|off")
       ->check(CLI::IsMember(LogLevelNames()));
+  app.add_flag("--resume", args.resume,
+               "rejoin a running run after a crash of this process: continue the results it "
+               "wrote to system.output (datri-launch passes it when it restarts a process)");
 }
 
 int RunNode(int argc, char** argv, CLI::App& app, const NodeArgs& args,

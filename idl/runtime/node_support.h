@@ -163,6 +163,9 @@ struct NodeArgs {
   std::string scenario;
   std::vector<std::string> overrides;
   std::string log_level = "info";
+  // --resume: this process crashed out of a run that goes on; it continues the results it
+  // wrote to system.output instead of starting them over (what each node keeps: its header).
+  bool resume = false;
 };
 void AddNodeOptions(CLI::App& app, NodeArgs& args);
 // Parses, sets up logging, runs body; exceptions become a message and exit code 1.

@@ -20,6 +20,9 @@
 //     curriculum_level: 1.0    # pinned curriculum level of every dimension, [0, 1]
 //     settle_s: 10             # wall seconds the episode master waits for readiness, (0, 600]
 //     lockstep: false          # step-locked simulated clock (datri-launch --lockstep)
+//     restart: never           # never: a failed process stops the run (exit 1) | on-failure:
+//                              # datri-launch restarts it with --resume and the run goes on
+//     max_restarts: 3          # on-failure: restarts allowed per process, [1, 100]
 //
 // Process names (for dds_override and logs): target, channel, estimator, agent_<i>, launcher.
 //
@@ -49,6 +52,12 @@ constexpr auto EnumNames(Network) {
 }
 
 // Ranges and meanings: see the top of this file.
+enum class Restart { kNever, kOnFailure };
+constexpr auto EnumNames(Restart) {
+  return std::to_array<EnumEntry<Restart>>(
+      {{Restart::kNever, "never"}, {Restart::kOnFailure, "on-failure"}});
+}
+
 struct SystemConfig {
   Network network = Network::kEmulated;
   std::string dds = "fastdds";
@@ -71,6 +80,10 @@ struct SystemConfig {
   // completes when every process has published it, every topic reliable; the run reproduces
   // datri-eval's episodes exactly. Emulated network only.
   bool lockstep = false;
+  // Supervision by datri-launch. A restarted process rejoins the running run (--resume): see
+  // each node's header for what it continues and what it sits out.
+  Restart restart = Restart::kNever;
+  int max_restarts = 3;
 
   bool operator==(const SystemConfig&) const = default;
 };
@@ -107,6 +120,13 @@ void VisitFields(C& s, V& v) {
     if (on && s.network != Network::kEmulated)
       throw ConfigError(field, "needs network: emulated (the channel paces the steps)");
   });
+  v("restart", s.restart, [&s](std::string_view field, Restart r) {
+    // Every step of a lockstep run waits for every process: a lost step cannot be made up.
+    if (r == Restart::kOnFailure && s.lockstep)
+      throw ConfigError(field, "on-failure needs the wall clock: a lockstep run cannot rejoin "
+                               "a step a process lost (use restart: never with lockstep)");
+  });
+  v("max_restarts", s.max_restarts, Range(1, 100));
 }
 
 struct Scenario {

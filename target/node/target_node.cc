@@ -1,9 +1,15 @@
 #include "target/node/target_node.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+
+#include "agents/core/base/atomic_file.h"
 
 #include "agents/core/observation.h"
 
@@ -23,6 +29,8 @@ TargetNode::TargetNode(const runtime::Scenario& scenario, bus::Bus& bus)
     estimate_sub_.emplace(bus.Subscriber<bus::TargetEstimate>(bus::kTopicTargetEstimate));
     observer_sub_.emplace(bus.Subscriber<bus::ObserverReady>(bus::kTopicObserverReady));
   }
+  if (sc_.system.online_training)
+    weights_sub_.emplace(bus.Subscriber<bus::PolicyWeights>(bus::kTopicPolicyWeights));
 }
 
 std::uint32_t TargetNode::Poll(std::uint32_t episode) {
@@ -120,6 +128,54 @@ bool TargetNode::WaitReady(std::uint32_t episode, double timeout_s) {
   return false;
 }
 
+void TargetNode::WriteProgress(const bus::Episode& ep) const {
+  const bool start = ep.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart);
+  const nlohmann::json j = {{"episode", ep.episode_id},
+                            {"phase", start ? "start" : "end"},
+                            {"start_time_ns", ep.start_time_ns},
+                            {"steps", ep.steps}};
+  WriteFileAtomically(std::filesystem::path(sc_.system.output) / "target.json", j.dump() + "\n");
+}
+
+void TargetNode::Resume() {
+  const std::filesystem::path path = std::filesystem::path(sc_.system.output) / "target.json";
+  if (!std::filesystem::exists(path)) {
+    spdlog::info("target: --resume, but no {} yet; starting fresh", path.string());
+    return;
+  }
+  std::uint32_t id = 0, steps = 0;
+  std::int64_t start_ns = 0;
+  bool open = false;
+  try {
+    std::ifstream in(path);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    id = j.at("episode").get<std::uint32_t>();
+    open = j.at("phase").get<std::string>() == "start";
+    start_ns = j.at("start_time_ns").get<std::int64_t>();
+    steps = j.at("steps").get<std::uint32_t>();
+  } catch (const std::exception& e) {
+    throw std::runtime_error("--resume: cannot read " + path.string() + ": " + e.what());
+  }
+  if (id >= static_cast<std::uint32_t>(sc_.system.episodes))
+    throw std::runtime_error("--resume: " + path.string() + " names episode " +
+                             std::to_string(id) + ", beyond system.episodes");
+  first_episode_ = id + 1;
+  if (open) {
+    // End it where its clock had got to: the receivers score what they have of it.
+    bus::Episode end = runtime::EpisodeStartMsg(sc_, id, runtime::EpisodeSeed(sc_.system.seed, id),
+                                                steps, 0, 0.0);
+    end.start_time_ns = start_ns;
+    end.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kEnd);
+    const double elapsed_steps =
+        (runtime::WallNowNs() - start_ns) * 1e-9 * sc_.system.time_scale / sc_.env.dt_s;
+    end.steps = static_cast<std::uint32_t>(
+        std::clamp(std::floor(elapsed_steps), 0.0, static_cast<double>(steps)));
+    pending_end_ = end;
+  }
+  spdlog::info("target: resumed after episode {} ({}); continuing with episode {}", id,
+               open ? "left open: it ends now" : "ended", first_episode_);
+}
+
 int TargetNode::Run() {
   const int n = sc_.env.num_agents;
   const bool emulated = sc_.system.network == runtime::Network::kEmulated;
@@ -130,17 +186,27 @@ int TargetNode::Run() {
     // Lockstep: datri-launch reads the truth too (the trace) and says when its readers have
     // matched every writer, so that not even the first step's samples can miss it.
     bool observer_ok = !sc_.system.lockstep;
+    // Online training: the trainer publishes its starting weights once its transition reader
+    // exists. Without this wait a trainer slower to start than the rest (libtorch) joins the
+    // first episode under way and loses its start.
+    bool trainer_ok = !weights_sub_;
     while (Clock::now() < deadline && !runtime::StopRequested()) {
       if (!stats_sub_.Take().empty()) channel_ok = true;
       if (observer_sub_ && !observer_sub_->Take().empty()) observer_ok = true;
+      if (weights_sub_)
+        for (const auto& w : weights_sub_->Take())
+          trainer_ok = trainer_ok || w.header.source_id == runtime::kTrainerNodeId;
       if (state_pub_.MatchedSubscribers() >= n + 1 + (sc_.system.lockstep ? 1 : 0) && channel_ok &&
-          observer_ok)
+          observer_ok && trainer_ok)
         break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     if (runtime::StopRequested()) return 130;
     spdlog::info("discovery: {} truth subscribers, channel {}", state_pub_.MatchedSubscribers(),
                  channel_ok ? "ready" : "not seen");
+    if (!trainer_ok)
+      spdlog::warn("online training: no weights from datri-trainer yet (is it running?); the "
+                   "first episode starts without it");
     if (!observer_ok)
       spdlog::warn("lockstep: no observer announced itself ready (is datri-launch running?); "
                    "a trace may miss the first steps");
@@ -151,7 +217,16 @@ int TargetNode::Run() {
   const auto step_wall = std::chrono::duration<double>(dt / sc_.system.time_scale);
   std::vector<agents::AgentState> spawn(static_cast<std::size_t>(n));
   std::vector<agents::DynamicsParams> dyn(static_cast<std::size_t>(n));
-  for (int e = 0; e < sc_.system.episodes; ++e) {
+  if (pending_end_) {
+    pending_end_->header = {runtime::kTargetNodeId, seq_++, runtime::WallNowNs()};
+    episode_pub_.Publish(*pending_end_);
+    WriteProgress(*pending_end_);
+    spdlog::info("episode {}/{} ended after {} steps (interrupted by a restart)",
+                 pending_end_->episode_id + 1, sc_.system.episodes, pending_end_->steps);
+    pending_end_.reset();
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  }
+  for (int e = static_cast<int>(first_episode_); e < sc_.system.episodes; ++e) {
     const auto id = static_cast<std::uint32_t>(e);
     TargetMotion motion(sc_.env.target);
     const std::uint64_t seed = runtime::EpisodeSeed(sc_.system.seed, id);
@@ -173,6 +248,7 @@ int TargetNode::Run() {
       ep.start_time_ns = ep.header.gen_time_ns + static_cast<std::int64_t>(0.2e9);
       episode_pub_.Publish(ep);
     }
+    WriteProgress(ep);
     spdlog::info("episode {}/{} seed {} starts", id + 1, sc_.system.episodes, seed);
     // Map the wall start onto the steady clock for scheduling.
     const auto start =
@@ -217,6 +293,7 @@ int TargetNode::Run() {
     end.phase = static_cast<std::uint8_t>(bus::EpisodePhase::kEnd);
     end.steps = ended;
     episode_pub_.Publish(end);
+    WriteProgress(end);
     spdlog::info("episode {}/{} ended after {} steps{}", id + 1, sc_.system.episodes, ended,
                  ended < steps ? " (terminated)" : "");
     std::this_thread::sleep_for(std::chrono::milliseconds(400));

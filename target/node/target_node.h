@@ -9,6 +9,8 @@
 //   reads   datri/detection      validity per step for the target-lost termination
 //   reads   datri/channel_stats  readiness of datri-channel (network: emulated)
 //   reads   datri/target_estimate lockstep: step k + 1 is published once step k is scored
+//   reads   datri/policy_weights online training: the first episode starts once the trainer
+//                                has published its starting weights
 //
 // The target's initial state comes from runtime::SpawnFromSeed(seed), the same call the agents
 // make, so the truth matches what they spawned around. Terminations are the world's
@@ -16,6 +18,12 @@
 // target lost; the episode then ends after that step (Episode{end}.steps = last step). In
 // lockstep no step is paced by the wall clock: step k + 1 follows once every agent's state and
 // detection of step k and the estimate of step k are in.
+//
+// Progress: <output>/target.json ({"episode", "phase": "start" | "end", "start_time_ns",
+// "steps"}) is rewritten atomically at every start and end it publishes. After a crash,
+// datri-target --resume reads it: an episode left open is ended (Episode{end} with the steps its
+// wall-clock time had reached) and the run continues with the next episode, so the receivers
+// keep one unbroken sequence of episodes.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +39,8 @@ namespace datri::target {
 class TargetNode {
  public:
   TargetNode(const runtime::Scenario& scenario, bus::Bus& bus);
+  // Continue the run from <output>/target.json (see the top); missing file: a fresh start.
+  void Resume();
   // Runs every episode; returns the exit code.
   int Run();
   // Inputs refused so far, by reason.
@@ -51,7 +61,13 @@ class TargetNode {
   bus::TopicSubscriber<bus::ChannelStats> stats_sub_;
   std::optional<bus::TopicSubscriber<bus::TargetEstimate>> estimate_sub_;  // lockstep
   std::optional<bus::TopicSubscriber<bus::ObserverReady>> observer_sub_;  // lockstep
+  std::optional<bus::TopicSubscriber<bus::PolicyWeights>> weights_sub_;   // online training
+  // Rewrites <output>/target.json for `ep` (its phase, start and steps).
+  void WriteProgress(const bus::Episode& ep) const;
+
   std::int64_t estimated_ = -1;  // lockstep: newest step the estimator scored
+  std::uint32_t first_episode_ = 0;         // Resume: the episode to continue with
+  std::optional<bus::Episode> pending_end_;  // Resume: the end of the episode left open
   std::uint64_t seq_ = 0;
   runtime::RejectCounts rejected_;
   // Per episode bookkeeping for terminations.

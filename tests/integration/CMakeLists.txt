@@ -45,9 +45,26 @@ if(DATRI_WITH_FASTDDS)
            COMMAND ${_sh} ${_launch} ${_sc}/smoke.yaml late_estimator 164)
   set_property(TEST integration_late_estimator APPEND PROPERTY ENVIRONMENT
                "DATRI_ESTIMATOR=$<TARGET_FILE:datri-estimator>")
-  set_tests_properties(integration_smoke_fastdds integration_kill_agent integration_smoke_direct
-                       integration_stall_channel integration_kill_estimator
-                       integration_late_estimator PROPERTIES LABELS integration TIMEOUT 90)
+  set_tests_properties(integration_smoke_fastdds integration_smoke_direct
+                       PROPERTIES LABELS integration TIMEOUT 90)
+  # Fault tests (label fault): crashes, stalls, late joins, and supervision with restarts
+  # (restart_test.sh; DDS domains 165-169).
+  set_tests_properties(integration_kill_agent integration_stall_channel integration_kill_estimator
+                       integration_late_estimator PROPERTIES LABELS "integration;fault" TIMEOUT 90)
+  set(_rs ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh)
+  set(_restart_domain 165)
+  foreach(_p estimator channel agent_1 target)
+    add_test(NAME integration_restart_${_p} COMMAND ${_rs} ${_launch} ${_sc}/smoke.yaml ${_p}
+             ${_restart_domain})
+    set_tests_properties(integration_restart_${_p} PROPERTIES LABELS "integration;fault" TIMEOUT 120)
+    math(EXPR _restart_domain "${_restart_domain} + 1")
+  endforeach()
+  if(TARGET datri-trainer AND EXISTS ${PROJECT_SOURCE_DIR}/trainer/policies/noisy.policy)
+    add_test(NAME integration_restart_trainer COMMAND ${_rs} ${_launch} ${_sc}/smoke_training.yaml
+             trainer 169)
+    set_tests_properties(integration_restart_trainer PROPERTIES LABELS "integration;fault"
+                         TIMEOUT 150 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
 endif()
 if(DATRI_WITH_CYCLONEDDS)
   add_test(NAME integration_smoke_cyclonedds COMMAND ${_sh} ${_launch} ${_sc}/smoke_cyclonedds.yaml smoke 142)
@@ -95,7 +112,7 @@ target_link_libraries(integration_rogue_input_test PRIVATE datri_integration_sup
 target_compile_definitions(integration_rogue_input_test PRIVATE
                            DATRI_SMOKE_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/smoke.yaml")
 add_test(NAME integration_rogue_input COMMAND integration_rogue_input_test)
-set_tests_properties(integration_rogue_input PROPERTIES LABELS integration TIMEOUT 120)
+set_tests_properties(integration_rogue_input PROPERTIES LABELS "integration;fault" TIMEOUT 120)
 
 # C++ integration tests: the distributed run against the vectorized environment (estimator
 # metrics) and against an independent Monte Carlo of the channel (AoI, latency). Wall-clock

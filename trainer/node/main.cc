@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   app.add_option("--export-init", export_init,
                  "write the initial policy file (for system.policy) and exit");
   return datri::runtime::RunNode(argc, argv, app, args, [&] {
+    o.resume = args.resume;
     setenv("OPENBLAS_NUM_THREADS", "1", 0);
     const auto scenario = datri::runtime::LoadScenario(args.scenario, args.overrides);
     datri::trainer::TrainerNode node(scenario, o);

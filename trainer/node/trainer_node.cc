@@ -201,10 +201,11 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
   for (const auto& s : ready_) steps += static_cast<std::int64_t>(s.log_probs.size());
   const std::set<std::uint64_t> versions(ready_versions_.begin(), ready_versions_.end());
   const UpdateStats st = trainer_->UpdateFromSequences(ready_);
-  Publish(pub);
+  // Saved before it is published: a version out on the bus is always one a resumed trainer has.
   fs::create_directories(opt_.output);
   trainer_->SaveCheckpoint((fs::path(opt_.output) / "checkpoint.pt").string());
   trainer_->ExportPolicy((fs::path(opt_.output) / "latest.policy").string());
+  Publish(pub);
   nlohmann::json j = {{"update", st.update},
                       {"version", trainer_->num_updates()},
                       {"sequences", ready_.size()},
@@ -225,6 +226,7 @@ void TrainerNode::Update(bus::TopicPublisher<bus::PolicyWeights>& pub) {
                       {"rejected_by_reason", rejected_.ByName()},
                       {"dropped_stale", dropped_stale_},
                       {"dropped_gap", dropped_gap_},
+                      {"joined_late", joined_late_},
                       {"seconds", st.seconds}};
   AddBuildInfo(j);
   std::ofstream(fs::path(opt_.output) / "progress.jsonl", std::ios::app) << j.dump() << "\n";
@@ -253,7 +255,18 @@ int TrainerNode::Run(bus::Bus& bus) {
   auto transition_sub = bus.Subscriber<bus::Transition>(bus::kTopicTransition);
   auto weights_pub = bus.Publisher<bus::PolicyWeights>(bus::kTopicPolicyWeights);
   fs::create_directories(opt_.output);
-  fs::remove(fs::path(opt_.output) / "progress.jsonl");
+  const fs::path checkpoint = fs::path(opt_.output) / "checkpoint.pt";
+  if (opt_.resume && fs::exists(checkpoint)) {
+    trainer_->LoadCheckpoint(checkpoint.string());
+    spdlog::info("trainer: resumed from {} at version {}", checkpoint.string(),
+                 trainer_->num_updates());
+  } else {
+    if (opt_.resume) spdlog::info("trainer: --resume, but no {} yet; starting fresh",
+                                  checkpoint.string());
+    // A fresh run: an earlier run's checkpoint is not this run's to resume from.
+    fs::remove(fs::path(opt_.output) / "progress.jsonl");
+    fs::remove(checkpoint);
+  }
   Publish(weights_pub);  // the starting weights (transient-local: agents get them on joining)
   spdlog::info("trainer: {} agents, obs {}, global state {}, version {}, update every {} episode(s)",
                n_, obs_dim_, state_dim_, trainer_->num_updates(), opt_.batch_episodes);
@@ -280,6 +293,13 @@ int TrainerNode::Run(bus::Bus& bus) {
         continue;
       }
       idle_deadline = Clock::now() + idle;
+      if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart) &&
+          e.start_time_ns + 1'000'000'000 < started_ns_ && !sc_.system.lockstep &&
+          late_.insert(e.episode_id).second) {
+        spdlog::warn("trainer: joined episode {} after its start; its transitions are dropped",
+                     e.episode_id);
+        std::erase_if(open_, [&](const auto& o) { return o.first.first == e.episode_id; });
+      }
       if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kEnd) && !ended.count(e.episode_id))
         ended[e.episode_id] = Clock::now();
     }
@@ -289,6 +309,10 @@ int TrainerNode::Run(bus::Bus& bus) {
       idle_deadline = Clock::now() + idle;
       if (!Check(t, now_ns)) continue;
       ++accepted;
+      if (late_.count(t.episode_id)) {
+        ++joined_late_;
+        continue;
+      }
       if (flushed.count(t.episode_id)) {
         ++after_end_;
         continue;

@@ -22,11 +22,19 @@
 // writes <output>/checkpoint.pt and <output>/latest.policy atomically and appends a line to
 // <output>/progress.jsonl. It exits 0 after the scenario's last episode (a final update with
 // whatever is complete).
+//
+// Versions. Each update is checkpointed before its weights are published, so every version
+// published is in the checkpoint: a trainer resumed after a crash republishes the same weights
+// under the same version (the agents ignore it) and never another weight set under a used
+// version. Transitions of an episode that began more than 1 s before this process started (a
+// restart mid-episode: the sequences' starts and hidden states are lost) are dropped and counted
+// (joined_late in progress.jsonl).
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,6 +57,10 @@ struct TrainerNodeOptions {
   // starting from a trained policy (version > 0, not from_scratch), whose critic is not in the
   // policy file, else the config's value.
   int critic_warmup = -1;
+  // After a crash (datri-trainer --resume): continue from <output>/checkpoint.pt (weights,
+  // optimisers, counters, so versions go on from the last one published) and append to
+  // progress.jsonl; without a checkpoint, a fresh start.
+  bool resume = false;
 };
 
 // Throws (ConfigError naming system.policy) unless the scenario's agents act with a policy file;
@@ -81,7 +93,9 @@ class TrainerNode {
   std::vector<AgentSequence> ready_;
   std::vector<std::uint64_t> ready_versions_;
   runtime::RejectCounts rejected_;  // transitions and Episode messages
-  std::uint64_t dropped_stale_ = 0, dropped_gap_ = 0, after_end_ = 0;
+  std::uint64_t dropped_stale_ = 0, dropped_gap_ = 0, after_end_ = 0, joined_late_ = 0;
+  const std::int64_t started_ns_ = runtime::WallNowNs();
+  std::set<std::uint32_t> late_;  // episodes under way when this process started
   std::uint64_t weights_seq_ = 0;
 };
 

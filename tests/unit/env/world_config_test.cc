@@ -95,18 +95,22 @@ runtime::Scenario NonDefaultScenario() {
   y.seed = 99;
   y.curriculum_level = s.env.curriculum.pinned_level;  // and the pinned level from this
   y.settle_s = 3.0;
+  y.restart = runtime::Restart::kOnFailure;
+  y.max_restarts = 5;
   return s;
 }
 
-// Lockstep needs the emulated network, so no one valid scenario changes both: one sample
-// changes the network, the other lockstep.
+// Lockstep needs the emulated network and no restarts, so no one valid scenario changes all
+// three: one sample changes the network and the restart policy, the other lockstep.
 TEST(ScenarioConfig, RoundTripsThroughTheWriter) {
   runtime::Scenario direct = NonDefaultScenario();
   runtime::Scenario lockstep = NonDefaultScenario();
   lockstep.system.network = runtime::Network::kEmulated;
   lockstep.system.lockstep = true;
+  lockstep.system.restart = runtime::Restart::kNever;
   EXPECT_EQ(testing::FieldsLeftAsIn(direct.system), std::vector<std::string>{"lockstep"});
-  EXPECT_EQ(testing::FieldsLeftAsIn(lockstep.system), std::vector<std::string>{"network"});
+  EXPECT_EQ(testing::FieldsLeftAsIn(lockstep.system),
+            (std::vector<std::string>{"network", "restart"}));
   for (const runtime::Scenario& s : {direct, lockstep}) {
     const runtime::Scenario back = runtime::ScenarioFromYaml(ToYaml(s), "");
     EXPECT_EQ(ToYamlText(back), ToYamlText(s));
@@ -157,6 +161,13 @@ TEST(ScenarioConfig, ErrorsNameTheFullPath) {
             "env.num_agents: value 17 outside valid range [2, 16]");
   EXPECT_EQ(ScenarioError("system: {network: direct, lockstep: true}"),
             "system.lockstep: needs network: emulated (the channel paces the steps)");
+  EXPECT_EQ(ScenarioError("system: {lockstep: true, restart: on-failure}"),
+            "system.restart: on-failure needs the wall clock: a lockstep run cannot rejoin a step "
+            "a process lost (use restart: never with lockstep)");
+  EXPECT_EQ(ScenarioError("system: {restart: always}"),
+            "system.restart: unknown value 'always' (expected one of never, on-failure)");
+  EXPECT_EQ(ScenarioError("system: {restart: on-failure, max_restarts: 0}"),
+            "system.max_restarts: value 0 outside valid range [1, 100]");
   EXPECT_EQ(ScenarioError("sytem: {}"), "sytem: unknown field (did you mean 'system'?)");
   EXPECT_EQ(ScenarioError("[1, 2]"), "<root>: scenario must be a mapping");
   // system.episode_s replaces env.episode_s before the one validation: 10 s of 0.5 s steps.

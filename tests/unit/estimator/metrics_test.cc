@@ -201,5 +201,37 @@ TEST(EstimatorMetricsTest, SummaryJsonNamesTheStatisticsOnce) {
   EXPECT_EQ(a["rmse_m"]["n"], 1);
 }
 
+
+// A restarted estimator reads its finished episodes back from metrics.json: every field must
+// survive the round trip exactly, and a damaged entry must be named, not read as zero.
+TEST(EstimatorMetricsTest, EpisodeJsonRoundTripsEveryField) {
+  EpisodeAccumulator acc;
+  acc.Add(true, true, 1.25, 0);
+  acc.AddTrack(true, true, 0.5, 2.0, 7.81);
+  acc.Add(false, true, 0.0, 2);
+  acc.AddStale();
+  acc.AddTrack(true, false, 0.75, 9.0, 7.81);
+  acc.Add(true, false, 3.0, 0);
+  acc.AddTrack(false, true, 0.0, 0.0, 7.81);
+  const EpisodeMetrics m = acc.EndEpisode();
+  ASSERT_TRUE(m.has_rmse && m.has_track_rmse && m.stale_steps == 1 && m.collision_events == 2);
+  // Through text, as the file is: doubles print with enough digits to read back the same.
+  const nlohmann::json j = nlohmann::json::parse(EpisodeJson(m).dump());
+  EXPECT_EQ(EpisodeFromJson(j), m);
+  EXPECT_EQ(j.size(), 22u) << "a field of EpisodeMetrics is not in the file";
+
+  nlohmann::json missing = j;
+  missing.erase("stale_steps");
+  try {
+    EpisodeFromJson(missing);
+    FAIL() << "a missing key was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("stale_steps"), std::string::npos) << e.what();
+  }
+  nlohmann::json mistyped = j;
+  mistyped["has_rmse"] = 1;
+  EXPECT_THROW(EpisodeFromJson(mistyped), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace datri::estimator
