@@ -134,6 +134,13 @@ void AgentNode::ApplyWeights() {
                      id_, w.version, w.header.source_id);
         continue;
       }
+      // The trainer stamps weights on the wall clock, in lockstep too.
+      if (!runtime::PlausibleWallStamp(w.header.gen_time_ns, runtime::WallNowNs())) {
+        rejected_.Add(runtime::RejectReason::kFutureStamp);
+        spdlog::warn("agent {}: PolicyWeights version {} stamped in the future; ignored", id_,
+                     w.version);
+        continue;
+      }
       pending_weights_ = std::move(w);
     }
   }

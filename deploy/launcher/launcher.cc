@@ -22,6 +22,7 @@
 #include "deploy/launcher/report_writer.h"
 #include "deploy/launcher/run_progress.h"
 #include "deploy/launcher/trace_collector.h"
+#include "idl/runtime/episode_gate.h"
 #include "estimator/node/estimator_node.h"
 #include "target/node/target_node.h"
 #include "idl/runtime/node_support.h"
@@ -176,6 +177,8 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   auto stop_deadline = Clock::time_point::max();
   std::vector<std::string> failures;
   std::vector<RestartEvent> restarts;
+  runtime::EpisodeGate episode_gate(sc);
+  runtime::RejectCounts rejected;
   const bool supervise = sc.system.restart == runtime::Restart::kOnFailure;
   if (supervise && in_process)
     spdlog::warn("system.restart: on-failure restarts processes; with --dds inproc the nodes are "
@@ -231,6 +234,13 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
       stop_deadline = Clock::time_point::max();
     }
     for (const auto& e : ep_sub.Take()) {
+      // The target's episodes only: a forged Episode must not move the progress or the
+      // per-episode truth (counted for the report).
+      if (const auto why = episode_gate.Check(e, runtime::WallNowNs());
+          why != runtime::RejectReason::kNone) {
+        rejected.Add(why);
+        continue;
+      }
       if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart) && (!seen_episode || e.episode_id != episode)) {
         episode = e.episode_id;
         seen_episode = true;
@@ -290,8 +300,10 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
     spdlog::info("trace: {} ({} rows)", o.trace_csv, trace->rows());
   }
 
+  if (rejected.total() > 0)
+    spdlog::warn("launcher: {} Episode messages refused ({})", rejected.total(), rejected.Summary());
   const bool has_metrics = WriteReport({o, sc, out, report, children, failures, restarts,
-                                         trace ? &*trace : nullptr});
+                                         rejected.ByName(), trace ? &*trace : nullptr});
   if (!failures.empty()) {
     for (const auto& f : failures) spdlog::error("process failed: {}", f);
     return 1;

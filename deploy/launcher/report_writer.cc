@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -153,6 +154,26 @@ void WriteChannelTable(std::ostream& md, const nlohmann::json& channel) {
   }
 }
 
+// Inputs the processes refused, by reason (the estimator's and the channel's files, the launcher's
+// own Episode reader): nothing when every input was well-formed.
+void WriteRejections(std::ostream& md, const nlohmann::json& report) {
+  std::vector<std::pair<std::string, const nlohmann::json*>> by;
+  if (report["metrics"].is_object() && report["metrics"].contains("rejected_inputs_by_reason"))
+    by.push_back({"estimator", &report["metrics"]["rejected_inputs_by_reason"]});
+  if (report["channel"].is_object() && report["channel"].contains("rejected_inputs_by_reason"))
+    by.push_back({"channel", &report["channel"]["rejected_inputs_by_reason"]});
+  by.push_back({"launcher", &report["launcher_rejected_by_reason"]});
+  std::string text;
+  for (const auto& [who, reasons] : by) {
+    if (!reasons->is_object() || reasons->empty()) continue;
+    text += "- " + who + ":";
+    for (const auto& [reason, count] : reasons->items())
+      text += " " + reason + " " + std::to_string(count.get<std::uint64_t>());
+    text += "\n";
+  }
+  if (!text.empty()) md << "\nInputs refused, by reason:\n\n" << text << "\n";
+}
+
 void WriteFigureLinks(std::ostream& md, const std::vector<plot::ReportFigure>& figures,
                       bool traced_all) {
   if (figures.empty()) return;
@@ -180,6 +201,7 @@ bool WriteReport(const RunRecord& run) {
         {{"name", c.name}, {"dds", c.dds}, {"status", DescribeStatus(c.status)},
          {"restarts", c.restarts}});
   j["failures"] = run.failures;
+  j["launcher_rejected_by_reason"] = run.launcher_rejected;
   j["restarts"] = nlohmann::json::array();
   for (const auto& r : run.restarts)
     j["restarts"].push_back({{"name", r.name}, {"status", r.status}, {"at_s", r.at_s},
@@ -197,6 +219,7 @@ bool WriteReport(const RunRecord& run) {
   WriteMetricsTable(md, run, j["metrics"]);
   WriteRestarts(md, run, missing, j["metrics"]);
   WriteChannelTable(md, j["channel"]);
+  WriteRejections(md, j);
   WriteFigureLinks(md, figures, !run.options.trace_csv.empty());
   for (const auto& f : run.failures) md << "\nFAILED: " << f << "\n";
   md.close();

@@ -6,7 +6,9 @@
 // (when and in which episode) and which of the run's episodes have no metrics.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,7 @@ struct RunRecord {
   const std::vector<Child>& children;
   const std::vector<std::string>& failures;
   const std::vector<RestartEvent>& restarts;
+  std::map<std::string, std::uint64_t> launcher_rejected;  // Episode messages it refused, by reason
   const TraceCollector* trace = nullptr;  // null: no trace collected
 };
 

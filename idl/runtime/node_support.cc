@@ -243,12 +243,14 @@ bool UnitQuaternion(const bus::AgentState& m) {
 }
 
 RejectReason Inspect(const Scenario& s, const bus::AgentState& m, std::int64_t now_ns) {
+  if (m.header.source_id != m.agent_id) return RejectReason::kForeignSource;
   if (!Finite(m)) return RejectReason::kNonFinite;
   if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
   if (!UnitQuaternion(m)) return RejectReason::kBadQuaternion;
   return RejectReason::kNone;
 }
 RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t now_ns) {
+  if (m.header.source_id != m.agent_id) return RejectReason::kForeignSource;
   if (!Finite(m)) return RejectReason::kNonFinite;
   if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
   return RejectReason::kNone;

@@ -152,8 +152,10 @@ std::int64_t HeldStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_
 
 // Why a received sample cannot be used (kNone: it can), checked in this order: a non-finite
 // value (Finite), a generation stamp from the future (PlausibleStamp), for an AgentState a q_WB
-// that is not a unit quaternion; a TargetState is first checked to come from the target
-// (kTargetNodeId). Ids and episodes are the node's to check.
+// that is not a unit quaternion. The sender's identity comes first: a TargetState must come from
+// the target (kTargetNodeId), an AgentState or Detection from the agent it describes
+// (header.source_id == agent_id; the channel forwards the original header). Ids and episodes
+// are the node's to check.
 RejectReason Inspect(const Scenario& s, const bus::AgentState& m, std::int64_t now_ns);
 RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t now_ns);
 RejectReason Inspect(const Scenario& s, const bus::TargetState& m, std::int64_t now_ns);

@@ -6,6 +6,8 @@
 //     to agent 0 and to the estimator (a negative AoI for the rest of the episode if taken);
 //   - a teammate's AgentState with a zero quaternion (finite, so Finite passes it), raw and on
 //     the same links;
+//   - agent 1's AgentState and Detection sent under agent 0's id (header.source_id 0), raw and
+//     (the state) on the links to agent 0 and to the estimator;
 //   - four Episode messages: an end of episode 0 from agent 0's id, a start and an end of the
 //     last episode with another seed from the target's id (the pair that ended a run early),
 //     a start of episode 0 with three agents.
@@ -123,15 +125,21 @@ void PublishForgeries(const runtime::Scenario& sc, bus::Bus& b) {
   zero_q.header.gen_time_ns = step1;
   zero_q.q_WB = {0, 0, 0, 0};
 
+  bus::AgentState impostor_state = future_state;
+  impostor_state.header = {0, 0, step1};
+  bus::Detection impostor_det = future_det;
+  impostor_det.header = impostor_state.header;
+
   auto states = b.Publisher<bus::AgentState>(bus::kTopicAgentState);
   auto dets = b.Publisher<bus::Detection>(bus::kTopicDetection);
   auto link_states = b.Publisher<bus::LinkAgentState>(bus::kTopicLinkAgentState);
   auto link_dets = b.Publisher<bus::LinkDetection>(bus::kTopicLinkDetection);
-  for (const bus::AgentState& s : {future_state, zero_q}) {
+  for (const bus::AgentState& s : {future_state, zero_q, impostor_state}) {
     states.Publish(s);
     for (std::uint32_t dst : {0u, estimator}) link_states.Publish({dst, 1, step1, s});
   }
   dets.Publish(future_det);
+  dets.Publish(impostor_det);
   for (std::uint32_t dst : {0u, estimator}) link_dets.Publish({dst, 1, step1, future_det});
 
   const std::uint32_t last = static_cast<std::uint32_t>(sc.system.episodes - 1);
@@ -190,19 +198,22 @@ TEST(RogueInput, ForgedMessagesAreCountedAndLeaveTheRunAsItWas) {
   // target: the raw states and the raw detection. Agent 0: the raw ones and its links; agent 1
   // drops whatever claims its own id as its own echo, uncounted.
   const Counts episodes{{"foreign_episode", 1}, {"inconsistent_episode", 3}};
-  auto with = [](Counts c, std::uint64_t future, std::uint64_t zero_q) {
+  // The impostor: the estimator its raw and link states (2), the channel and the target its
+  // raw state and detection (2), agent 0 those and its link state (3).
+  auto with = [](Counts c, std::uint64_t future, std::uint64_t zero_q, std::uint64_t impostor) {
     c["future_stamp"] = future;
     c["bad_quaternion"] = zero_q;
+    c["foreign_source"] = impostor;
     return c;
   };
-  EXPECT_EQ(CountsOf(rogue.metrics), with(episodes, 3, 2));
-  EXPECT_EQ(rogue.metrics.at("rejected_inputs"), 9);
-  EXPECT_EQ(CountsOf(rogue.channel), with(episodes, 2, 1));
-  EXPECT_EQ(rogue.channel.at("rejected_inputs"), 7);
+  EXPECT_EQ(CountsOf(rogue.metrics), with(episodes, 3, 2, 2));
+  EXPECT_EQ(rogue.metrics.at("rejected_inputs"), 11);
+  EXPECT_EQ(CountsOf(rogue.channel), with(episodes, 2, 1, 2));
+  EXPECT_EQ(rogue.channel.at("rejected_inputs"), 9);
   ASSERT_EQ(rogue.agents.size(), 2u);
-  EXPECT_EQ(rogue.agents[0], with(episodes, 4, 2));
+  EXPECT_EQ(rogue.agents[0], with(episodes, 4, 2, 3));
   EXPECT_EQ(rogue.agents[1], episodes);
-  EXPECT_EQ(rogue.target, with(Counts{}, 2, 1));
+  EXPECT_EQ(rogue.target, with(Counts{}, 2, 1, 2));
 }
 
 }  // namespace

@@ -92,6 +92,18 @@ TEST(Inspect, NamesTheFirstReasonInOrder) {
   bus::Detection d;
   d.header.gen_time_ns = kNow + 3 * kSecond;
   EXPECT_EQ(Inspect(s, d, kNow), RejectReason::kFutureStamp);
+  bus::AgentState impostor = StateWithQuaternion(1, 0, 0, 0);
+  impostor.agent_id = 1;  // sent by agent 0 (header.source_id 0) as agent 1
+  EXPECT_EQ(Inspect(s, impostor, kNow), RejectReason::kForeignSource);
+  impostor.p_W[0] = NAN;
+  EXPECT_EQ(Inspect(s, impostor, kNow), RejectReason::kForeignSource) << "the identity comes first";
+  impostor.header.source_id = 1;
+  EXPECT_EQ(Inspect(s, impostor, kNow), RejectReason::kNonFinite);
+  d.header.gen_time_ns = kNow;
+  d.agent_id = 1;
+  EXPECT_EQ(Inspect(s, d, kNow), RejectReason::kForeignSource);
+  d.header.source_id = 1;
+  EXPECT_EQ(Inspect(s, d, kNow), RejectReason::kNone);
   bus::TargetState t;
   t.header.gen_time_ns = kNow;
   EXPECT_EQ(Inspect(s, t, kNow), RejectReason::kForeignSource) << "source 0 is agent 0";
