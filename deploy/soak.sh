@@ -47,8 +47,11 @@ hz=$(getconf CLK_TCK)
 
 # Enough episodes for the whole run, whatever their length.
 "$launch" -c "$config" "${sets[@]}" --print-config >"$out/scenario.yaml"
-episode_s=$(sed -n 's/^  episode_s: *\([0-9.e+-]*\).*/\1/p' "$out/scenario.yaml" | head -1)
-scale=$(sed -n 's/^  time_scale: *\([0-9.e+-]*\).*/\1/p' "$out/scenario.yaml" | head -1)
+# top-level SECTION's KEY in the printed scenario (two-space indented children).
+field() { awk -v s="$1:" -v k="  $2:" '/^[^ #]/ {in_s = ($1 == s)} in_s && index($0, k) == 1 {print $2; exit}' "$out/scenario.yaml"; }
+episode_s=$(field system episode_s)
+python3 -c "import sys; sys.exit(float('$episode_s') > 0)" && episode_s=$(field env episode_s)
+scale=$(field system time_scale)
 episodes=$(python3 -c "import math; print(min(100000, math.ceil($minutes * 60 * $scale / $episode_s) + 5))")
 
 echo "soak: $config for $minutes min ($episodes episodes of ${episode_s} s at time scale $scale), sampling every ${interval} s into $csv"
@@ -76,7 +79,7 @@ while kill -0 "$lpid" 2>/dev/null; do
   t=$(python3 -c "print(f'{$now - $start:.1f}')")
   for pid in $(pgrep -P "$lpid" || true) "$lpid"; do
     if [[ $pid == "$lpid" ]]; then n=launcher; else n=$(name "$pid") || continue; fi
-    rss=$(sed -n 's/^VmRSS: *\([0-9]*\) kB/\1/p' "/proc/$pid/status" 2>/dev/null) || continue
+    rss=$(awk '/^VmRSS:/ {print $2}' "/proc/$pid/status" 2>/dev/null) || continue
     # Fields 14 and 15 of /proc/PID/stat (after the parenthesised command name).
     ticks=$(sed 's/^.*) //' "/proc/$pid/stat" 2>/dev/null | awk '{print $12 + $13}') || continue
     [[ -n $rss && -n $ticks ]] || continue
