@@ -114,6 +114,17 @@ target_compile_definitions(integration_rogue_input_test PRIVATE
 add_test(NAME integration_rogue_input COMMAND integration_rogue_input_test)
 set_tests_properties(integration_rogue_input PROPERTIES LABELS "integration;fault" TIMEOUT 120)
 
+# One lost TargetState does not stall the estimator's live output (wall clock, in-process bus,
+# domain 173).
+add_executable(integration_lost_truth_test lost_truth_test.cc)
+datri_target_defaults(integration_lost_truth_test)
+target_link_libraries(integration_lost_truth_test PRIVATE datri_integration_support
+                                                          datri_estimator_node GTest::gtest_main)
+target_compile_definitions(integration_lost_truth_test PRIVATE
+                           DATRI_SMOKE_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/smoke.yaml")
+add_test(NAME integration_lost_truth COMMAND integration_lost_truth_test)
+set_tests_properties(integration_lost_truth PROPERTIES LABELS "integration;fault" TIMEOUT 60)
+
 # C++ integration tests: the distributed run against the vectorized environment (estimator
 # metrics) and against an independent Monte Carlo of the channel (AoI, latency). Wall-clock
 # sensitive: run alone (RUN_SERIAL). DDS domains 146 and 147.
