@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -22,7 +23,46 @@ const char* Env(const char* name) {
   return (v != nullptr && *v != '\0') ? v : nullptr;
 }
 
+bool ParseSwitch(const char* name, const char* value) {
+  const std::string v = Lower(value);
+  if (v == "on" || v == "1" || v == "true") return true;
+  if (v == "off" || v == "0" || v == "false") return false;
+  throw std::runtime_error(std::string("datri bus: ") + name + "='" + value +
+                           "' is not on or off");
+}
+
+// `name` in `dir`, absolute; throws naming `what` when it does not exist.
+std::string ExistingFile(const std::filesystem::path& dir, const std::string& name,
+                         const std::string& what) {
+  const std::filesystem::path p = std::filesystem::absolute(dir / name);
+  if (!std::filesystem::is_regular_file(p)) {
+    throw std::runtime_error("datri bus: DDS Security " + what + " '" + p.string() +
+                             "' not found (deploy/security/make-certs.sh makes the files)");
+  }
+  return p.string();
+}
+
 }  // namespace
+
+SecurityFiles ResolveSecurityFiles(const SecurityOptions& security) {
+  if (security.dir.empty()) {
+    throw std::runtime_error("datri bus: DDS Security is on but no folder of certificates is "
+                             "given (system.security.dir, DATRI_DDS_SECURITY_DIR)");
+  }
+  if (security.identity.empty()) {
+    throw std::runtime_error("datri bus: DDS Security is on but the participant has no identity");
+  }
+  const std::filesystem::path dir(security.dir);
+  const std::filesystem::path own = dir / security.identity;
+  SecurityFiles f;
+  f.identity_ca = ExistingFile(dir, "ca.pem", "CA certificate");
+  f.permissions_ca = f.identity_ca;
+  f.governance = ExistingFile(dir, "governance.p7s", "governance");
+  f.certificate = ExistingFile(own, "cert.pem", "certificate of " + security.identity);
+  f.private_key = ExistingFile(own, "key.pem", "private key of " + security.identity);
+  f.permissions = ExistingFile(own, "permissions.p7s", "permissions of " + security.identity);
+  return f;
+}
 
 Backend ParseBackend(std::string_view name) {
   const std::string n = Lower(name);
@@ -78,6 +118,10 @@ BusOptions BusOptionsFromEnv(BusOptions base) {
     }
   }
   if (const char* v = Env("DATRI_DDS_PROFILE")) base.profile_file = v;
+  if (const char* v = Env("DATRI_DDS_SECURITY")) {
+    base.security.enabled = ParseSwitch("DATRI_DDS_SECURITY", v);
+  }
+  if (const char* v = Env("DATRI_DDS_SECURITY_DIR")) base.security.dir = v;
   return base;
 }
 

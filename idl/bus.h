@@ -36,6 +36,35 @@ std::string_view BackendName(Backend backend);
 // Whether the backend was compiled into this build.
 bool BackendAvailable(Backend backend);
 
+// DDS Security with the builtin plugins: PKI-DH authentication, Access-Permissions access
+// control, AES-GCM-GMAC cryptography. Every participant of a secured domain needs it: an
+// unsecured one (or one with a certificate of another CA) discovers nothing of it.
+struct SecurityOptions {
+  bool enabled = false;
+  // The folder deploy/security/make-certs.sh wrote: ca.pem, governance.p7s and one folder per
+  // identity with cert.pem, key.pem and permissions.p7s.
+  std::string dir;
+  // Whose certificate, key and permissions the participant uses: a folder of `dir` (target,
+  // channel, estimator, agent_<i>, trainer, launcher, channel-load).
+  std::string identity;
+
+  bool operator==(const SecurityOptions&) const = default;
+};
+
+// The files a secured participant is configured with (absolute paths).
+struct SecurityFiles {
+  std::string identity_ca;
+  std::string certificate;
+  std::string private_key;
+  std::string permissions_ca;
+  std::string governance;
+  std::string permissions;
+};
+
+// The files of `security` in make-certs.sh's layout; throws std::runtime_error naming the first
+// one that is missing (or an empty dir or identity).
+SecurityFiles ResolveSecurityFiles(const SecurityOptions& security);
+
 struct BusOptions {
   Backend backend = Backend::kFastDds;
   // DDS domain id, 0..232 (Fast DDS/Cyclone port mapping limit). inproc: separates buses too.
@@ -56,6 +85,8 @@ struct BusOptions {
   // kLockstepDepth, so a step-locked run never loses a sample (it waits for all of them instead),
   // not even one written before its reader had matched the writer.
   bool reliable_all = false;
+  // DDS Security of the participant (not for inproc: MakeBus refuses it).
+  SecurityOptions security;
 };
 
 inline constexpr int32_t kLockstepDepth = 64;
@@ -64,7 +95,9 @@ inline constexpr int32_t kLockstepDepth = 64;
 TopicInfo EffectiveTopic(const TopicInfo& topic, bool reliable_all);
 
 // `base` overridden by the environment: DATRI_DDS (backend name), DATRI_DDS_DOMAIN,
-// DATRI_DDS_INTERFACE, DATRI_DDS_PEERS (comma-separated), DATRI_DDS_PROFILE. Throws on bad values.
+// DATRI_DDS_INTERFACE, DATRI_DDS_PEERS (comma-separated), DATRI_DDS_PROFILE,
+// DATRI_DDS_SECURITY (on|off, also 1|0, true|false), DATRI_DDS_SECURITY_DIR. The identity is the
+// caller's to set (each process has its own). Throws on bad values.
 BusOptions BusOptionsFromEnv(BusOptions base = {});
 
 // ---- Backend interface (implemented by idl/fastdds, idl/cyclonedds, idl/inproc) ----

@@ -38,6 +38,10 @@ std::unique_ptr<Bus> MakeBus(const BusOptions& options) {
     throw std::runtime_error("datri bus: domain_id " + std::to_string(options.domain_id) +
                              " out of range 0..232");
   }
+  if (options.security.enabled && options.backend == Backend::kInproc) {
+    throw std::runtime_error("datri bus: inproc has no DDS Security (it never leaves the "
+                             "process); turn security off or use fastdds or cyclonedds");
+  }
   switch (options.backend) {
     case Backend::kFastDds:
 #ifdef DATRI_BUS_HAVE_FASTDDS

@@ -25,3 +25,19 @@ datri_target_defaults(datri_bus_cyclonedds)
 target_include_directories(datri_bus_cyclonedds SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}>)
 target_link_libraries(datri_bus_cyclonedds PUBLIC datri_bus_api CycloneDDS::ddsc
                       PRIVATE datri_idl_cyclonedds)
+
+# The builtin DDS Security plugins, loaded by full path when security is on: Debian keeps them in
+# libddsc0debian/ beside libddsc, a source build of Cyclone beside libddsc itself.
+get_target_property(ddsc_location CycloneDDS::ddsc LOCATION)
+get_filename_component(ddsc_dir "${ddsc_location}" DIRECTORY)
+find_path(DATRI_CYCLONEDDS_SECURITY_DIR libdds_security_auth.so
+          PATHS ${ddsc_dir}/libddsc0debian ${ddsc_dir} NO_DEFAULT_PATH
+          DOC "folder of Cyclone DDS's libdds_security_{auth,ac,crypto}.so")
+if(NOT DATRI_CYCLONEDDS_SECURITY_DIR)
+  message(STATUS "Cyclone DDS security plugins not found: secured Cyclone participants refused")
+  set(security_dir "")
+else()
+  set(security_dir "${DATRI_CYCLONEDDS_SECURITY_DIR}")
+endif()
+target_compile_definitions(datri_bus_cyclonedds
+                           PRIVATE DATRI_CYCLONEDDS_SECURITY_DIR="${security_dir}")

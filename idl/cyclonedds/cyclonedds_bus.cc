@@ -5,6 +5,11 @@
 // restricts Cyclone to BusOptions::interface (Cyclone otherwise picks a non-loopback interface) and
 // adds the unicast discovery peers of EffectivePeers() (loopback has no multicast on Linux).
 // Writers use XCDR1 (the types are @final), the only representation Fast DDS 2.9 interoperates on.
+//
+// DDS Security (BusOptions::security): the builtin plugins as participant QoS properties, which
+// take precedence over a configuration's <Security> section. The plugins are the libraries found
+// when datri was configured (DATRI_CYCLONEDDS_SECURITY_DIR: Debian keeps them out of the loader's
+// path, in libddsc0debian/).
 #include <dds/dds.h>
 
 #include <algorithm>
@@ -110,17 +115,77 @@ class DomainRegistry {
   std::map<uint32_t, Entry> domains_;
 };
 
+struct QosDeleter {
+  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
+};
+using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+// `library` (e.g. "auth") of the builtin security plugins, by its full path.
+std::string SecurityPlugin(const std::string& library) {
+  const std::string dir = DATRI_CYCLONEDDS_SECURITY_DIR;
+  if (dir.empty()) {
+    throw std::runtime_error("datri bus (cyclonedds): DDS Security is on but Cyclone's security "
+                             "plugins (libdds_security_*.so) were not found when datri was "
+                             "configured");
+  }
+  return dir + "/libdds_security_" + library + ".so";
+}
+
+std::string FileUri(const std::string& path) { return "file:" + path; }
+
+// The builtin plugins (PKI-DH, Access-Permissions, AES-GCM-GMAC) with the files of `security`.
+void SetSecurityProperties(const SecurityOptions& security, dds_qos_t* qos) {
+  const SecurityFiles f = ResolveSecurityFiles(security);
+  const auto plugin = [qos](const char* prefix, const std::string& library, const char* init,
+                            const char* finalize) {
+    const std::string p = prefix;
+    dds_qset_prop(qos, (p + "library.path").c_str(), SecurityPlugin(library).c_str());
+    dds_qset_prop(qos, (p + "library.init").c_str(), init);
+    dds_qset_prop(qos, (p + "library.finalize").c_str(), finalize);
+  };
+  plugin("dds.sec.auth.", "auth", "init_authentication", "finalize_authentication");
+  plugin("dds.sec.access.", "ac", "init_access_control", "finalize_access_control");
+  plugin("dds.sec.crypto.", "crypto", "init_crypto", "finalize_crypto");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", FileUri(f.identity_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", FileUri(f.certificate).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", FileUri(f.private_key).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", FileUri(f.permissions_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", FileUri(f.governance).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", FileUri(f.permissions).c_str());
+}
+
+// Null (the domain's defaults) unless security is on.
+QosPtr ParticipantQos(const BusOptions& options) {
+  if (!options.security.enabled) return nullptr;
+  QosPtr qos(dds_create_qos());
+  SetSecurityProperties(options.security, qos.get());
+  return qos;
+}
+
 class Context {
  public:
   explicit Context(const BusOptions& options) : domain_id_(options.domain_id) {
+    const QosPtr qos = ParticipantQos(options);
     DomainRegistry::Get().Acquire(options);
-    participant_ = dds_create_participant(options.domain_id, nullptr, nullptr);
+    participant_ = dds_create_participant(options.domain_id, qos.get(), nullptr);
     if (participant_ < 0) {
       const dds_return_t rc = participant_;
       DomainRegistry::Get().Release(domain_id_);
-      Fail("cannot create a participant on domain " + std::to_string(options.domain_id), rc);
+      Fail("cannot create a participant on domain " + std::to_string(options.domain_id) +
+               (options.security.enabled
+                    ? " (DDS Security is on: are the certificate, key, governance and "
+                      "permissions of '" + options.security.identity + "' in '" +
+                      options.security.dir + "' valid and signed by its ca.pem?)"
+                    : std::string()),
+           rc);
+    }
+    if (options.security.enabled) {
+      access_hint_ = " (DDS Security: do the permissions of '" + options.security.identity +
+                     "' allow it?)";
     }
   }
+  // Appended to the error of a refused writer or reader: access control refuses them.
+  const std::string& access_hint() const { return access_hint_; }
   ~Context() {
     dds_delete(participant_);
     DomainRegistry::Get().Release(domain_id_);
@@ -132,14 +197,11 @@ class Context {
  private:
   uint32_t domain_id_;
   dds_entity_t participant_ = 0;
+  std::string access_hint_;
 };
 
-struct QosDeleter {
-  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
-};
-
-std::unique_ptr<dds_qos_t, QosDeleter> MakeQos(const TopicQos& q) {
-  std::unique_ptr<dds_qos_t, QosDeleter> qos(dds_create_qos());
+QosPtr MakeQos(const TopicQos& q) {
+  QosPtr qos(dds_create_qos());
   dds_qset_reliability(qos.get(),
                        q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
                                                                : DDS_RELIABILITY_BEST_EFFORT,
@@ -167,7 +229,7 @@ class Endpoint {
       : ctx_(std::move(ctx)), name_(info.name) {
     topic_ = dds_create_topic(ctx_->participant(), cyclonedds::VendorType<T>::Descriptor(),
                               name_.c_str(), nullptr, nullptr);
-    if (topic_ < 0) Fail("cannot create topic '" + name_ + "'", topic_);
+    if (topic_ < 0) Fail("cannot create topic '" + name_ + "'" + ctx_->access_hint(), topic_);
   }
   ~Endpoint() {
     if (entity_ > 0) dds_delete(entity_);
@@ -195,7 +257,7 @@ class CyclonePublisher final : public PublisherImpl, Endpoint {
       entity_ = 0;
       dds_delete(topic_);
       topic_ = 0;
-      Fail("cannot create a writer on '" + name_ + "'", rc);
+      Fail("cannot create a writer on '" + name_ + "'" + ctx_->access_hint(), rc);
     }
   }
   void Publish(const void* msg) override {
@@ -226,7 +288,7 @@ class CycloneSubscriber final : public SubscriberImpl, Endpoint {
       entity_ = 0;
       dds_delete(topic_);
       topic_ = 0;
-      Fail("cannot create a reader on '" + name_ + "'", rc);
+      Fail("cannot create a reader on '" + name_ + "'" + ctx_->access_hint(), rc);
     }
     condition_ = dds_create_readcondition(entity_, DDS_ANY_STATE);
     waitset_ = dds_create_waitset(ctx_->participant());

@@ -22,6 +22,9 @@
 //   sharing off; the profile decides the rest (heartbeat and ack timing, lifespan, deadline,
 //   liveliness, latency budget, ...). Topic profiles are not read: Fast DDS 2.9 does not pass a
 //   topic's QoS on to its writers and readers.
+//
+// DDS Security (BusOptions::security): the builtin plugins as participant properties, added to
+// whichever participant QoS applies (a profile's security properties are replaced).
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -38,12 +41,14 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "idl/backends.h"
 #include "idl/fastdds/convert.h"
@@ -121,16 +126,43 @@ dds::DomainParticipantQos OwnParticipantQos(const BusOptions& options) {
   return pqos;
 }
 
+// Fast DDS 2.9 reads "file://" + path only (not the "file:" + path of the DDS Security spec).
+std::string FileUri(const std::string& path) { return "file://" + path; }
+
+// The builtin plugins (PKI-DH, Access-Permissions, AES-GCM-GMAC) with the files of `security`.
+void SetSecurityProperties(const SecurityOptions& security, dds::DomainParticipantQos* qos) {
+  const SecurityFiles f = ResolveSecurityFiles(security);
+  auto& props = qos->properties().properties();
+  // A profile may bring its own dds.sec.* properties; two values of one property are ambiguous.
+  std::erase_if(props, [](const rtps::Property& p) { return p.name().starts_with("dds.sec."); });
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back(auth + "identity_ca", FileUri(f.identity_ca));
+  props.emplace_back(auth + "identity_certificate", FileUri(f.certificate));
+  props.emplace_back(auth + "private_key", FileUri(f.private_key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back(access + "permissions_ca", FileUri(f.permissions_ca));
+  props.emplace_back(access + "governance", FileUri(f.governance));
+  props.emplace_back(access + "permissions", FileUri(f.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 dds::DomainParticipantQos ParticipantQos(const BusOptions& options) {
   dds::DomainParticipantQos qos;
-  if (XmlParticipantQos(options, &qos)) return qos;
-  return OwnParticipantQos(options);
+  if (!XmlParticipantQos(options, &qos)) qos = OwnParticipantQos(options);
+  if (options.security.enabled) SetSecurityProperties(options.security, &qos);
+  return qos;
 }
 
 // Owns the participant, its publisher/subscriber and topics; shared by the bus and every entity.
 class Context {
  public:
   explicit Context(const BusOptions& options) {
+    if (options.security.enabled) {
+      access_hint_ = " (DDS Security: do the permissions of '" + options.security.identity +
+                     "' allow it?)";
+    }
     auto* factory = dds::DomainParticipantFactory::get_instance();
     // Reads FASTRTPS_DEFAULT_PROFILES_FILE (once per process) before any default is queried.
     factory->load_profiles();
@@ -142,7 +174,12 @@ class Context {
     participant_ = factory->create_participant(options.domain_id, pqos);
     if (participant_ == nullptr) {
       Fail("cannot create a participant on domain " + std::to_string(options.domain_id) +
-           " (interface '" + options.interface + "')");
+           " (interface '" + options.interface + "')" +
+           (options.security.enabled
+                ? "; DDS Security is on: are the certificate, key, governance and permissions "
+                  "of '" + options.security.identity + "' in '" + options.security.dir +
+                  "' valid and signed by its ca.pem? (Fast DDS logs why above)"
+                : std::string()));
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -168,13 +205,15 @@ class Context {
     }
     dds::Topic* topic =
         participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) Fail("cannot create topic '" + name + "'");
+    if (topic == nullptr) Fail("cannot create topic '" + name + "'" + access_hint_);
     topics_[name] = topic;
     return topic;
   }
 
   dds::Publisher* publisher() const { return publisher_; }
   dds::Subscriber* subscriber() const { return subscriber_; }
+  // Appended to the error of a refused writer or reader: access control refuses them.
+  const std::string& access_hint() const { return access_hint_; }
 
  private:
   void Close() {
@@ -189,6 +228,7 @@ class Context {
   dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, dds::Topic*> topics_;
+  std::string access_hint_;
 };
 
 // The QoS of the writer on `topic`: its data_writer profile if the XML has one, else ours.
@@ -243,7 +283,9 @@ class FastPublisher final : public PublisherImpl {
     ApplyCommonQos(info.qos, &qos);
     if (info.qos.large_data) qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
     writer_ = ctx_->publisher()->create_datawriter(topic, qos);
-    if (writer_ == nullptr) Fail("cannot create a writer on '" + std::string(info.name) + "'");
+    if (writer_ == nullptr) {
+      Fail("cannot create a writer on '" + std::string(info.name) + "'" + ctx_->access_hint());
+    }
     name_ = info.name;
   }
   ~FastPublisher() override { ctx_->publisher()->delete_datawriter(writer_); }
@@ -273,7 +315,9 @@ class FastSubscriber final : public SubscriberImpl {
     dds::DataReaderQos qos = ReaderBaseQos(ctx_->subscriber(), std::string(info.name));
     ApplyCommonQos(info.qos, &qos);
     reader_ = ctx_->subscriber()->create_datareader(topic, qos);
-    if (reader_ == nullptr) Fail("cannot create a reader on '" + std::string(info.name) + "'");
+    if (reader_ == nullptr) {
+      Fail("cannot create a reader on '" + std::string(info.name) + "'" + ctx_->access_hint());
+    }
   }
   ~FastSubscriber() override { ctx_->subscriber()->delete_datareader(reader_); }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <cmath>
 #include <iostream>
 #include <thread>
@@ -96,10 +97,28 @@ std::unique_ptr<bus::Bus> MakeNodeBus(const Scenario& s, const std::string& proc
   base.backend = bus::ParseBackend(s.DdsFor(process));
   base.domain_id = static_cast<std::uint32_t>(s.system.domain_id);
   base.reliable_all = s.system.lockstep;
+  base.security.enabled = s.system.security.enabled;
+  base.security.dir = s.SecurityDirPath();
   bus::BusOptions o = bus::BusOptionsFromEnv(base);
+  // After the environment: every process has its own certificate, whatever the environment says.
+  o.security.identity = process;
   if (o.backend == bus::Backend::kInproc)
     throw ConfigError("DATRI_DDS", "inproc cannot cross processes; use fastdds or cyclonedds");
-  spdlog::info("{}: DDS {} domain {}", process, bus::BackendName(o.backend), o.domain_id);
+  // Validation saw the scenario alone; the environment may turn security on, or change the
+  // domain or (DATRI_DDS: one for all) the vendors.
+  if (o.security.enabled) {
+    SystemConfig effective = s.system;
+    effective.domain_id = static_cast<int>(o.domain_id);
+    if (std::getenv("DATRI_DDS") != nullptr) effective.dds_override.clear();
+    CheckSecuredSystem(s.system.security.enabled ? "system.security.enabled" : "DATRI_DDS_SECURITY",
+                       true, effective);
+  }
+  if (o.security.enabled && o.security.dir.empty())
+    throw ConfigError("system.security.dir",
+                      "DDS Security is on but no folder of certificates is given (here or in "
+                      "DATRI_DDS_SECURITY_DIR; deploy/security/make-certs.sh makes one)");
+  spdlog::info("{}: DDS {} domain {}{}", process, bus::BackendName(o.backend), o.domain_id,
+               o.security.enabled ? ", DDS Security as " + process : std::string());
   return bus::MakeBus(o);
 }
 

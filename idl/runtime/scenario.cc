@@ -27,6 +27,10 @@ std::string Scenario::TrainerConfigPath() const {
   return system.trainer_config.empty() ? "" : FilePath(system.trainer_config);
 }
 
+std::string Scenario::SecurityDirPath() const {
+  return system.security.dir.empty() ? "" : FilePath(system.security.dir);
+}
+
 std::string Scenario::DdsFor(const std::string& process) const {
   auto it = system.dds_override.find(process);
   return it != system.dds_override.end() ? it->second : system.dds;
@@ -60,6 +64,24 @@ void CheckOnlineTraining(std::string_view field, bool on, const std::string& pol
                     "scripted cannot be trained online (" + std::string(field) +
                         " is true): give a policy file, e.g. trainer/policies/paper_noisy.policy, "
                         "or a fresh one from datri-trainer --export-init");
+}
+
+void CheckSecuredSystem(std::string_view field, bool secured, const SystemConfig& s) {
+  if (!secured) return;
+  for (const auto& [process, vendor] : s.dds_override) {
+    if (vendor == s.dds) continue;
+    throw ConfigError(field, "DDS Security needs one vendor for every process, but " + process +
+                                 " uses " + vendor + " and the others " + s.dds +
+                                 ": secured Fast DDS 2.9 and Cyclone DDS 0.10 participants fail "
+                                 "their handshake whenever Fast DDS begins it (deploy/README.md, "
+                                 "\"DDS Security\")");
+  }
+  if (s.domain_id > kMaxSecuredDomainId)
+    throw ConfigError(field, "DDS Security needs a domain id of at most " +
+                                 std::to_string(kMaxSecuredDomainId) + ", but system.domain_id is " +
+                                 std::to_string(s.domain_id) +
+                                 " (the governance of make-certs.sh covers 0.." +
+                                 std::to_string(kMaxSecuredDomainId) + ")");
 }
 
 void Validate(const SystemConfig& s, std::string_view path) { ValidateFields(s, path); }

@@ -20,6 +20,12 @@
 //     curriculum_level: 1.0    # pinned curriculum level of every dimension, [0, 1]
 //     settle_s: 10             # wall seconds the episode master waits for readiness, (0, 600]
 //     lockstep: false          # step-locked simulated clock (datri-launch --lockstep)
+//     security:                # DDS Security, builtin plugins (deploy/README.md, "DDS Security")
+//       enabled: false         # authenticated, access-controlled, encrypted participants
+//       dir: certs             # what deploy/security/make-certs.sh wrote (relative: to the file)
+//     DATRI_DDS_SECURITY=on|off and DATRI_DDS_SECURITY_DIR override both. Each process uses the
+//     certificate and permissions of its process name; the permissions let it publish only the
+//     topics it writes and subscribe those it reads. Both vendors, not one mixed with the other.
 //
 // Process names (for dds_override and logs): target, channel, estimator, agent_<i>, launcher.
 //
@@ -48,6 +54,20 @@ constexpr auto EnumNames(Network) {
       {{Network::kEmulated, "emulated"}, {Network::kDirect, "direct"}});
 }
 
+// DDS Security of every process: see the top of this file.
+struct SecurityConfig {
+  bool enabled = false;
+  std::string dir;
+
+  bool operator==(const SecurityConfig&) const = default;
+};
+
+template <ConfigOf<SecurityConfig> C, class V>
+void VisitFields(C& s, V& v) {
+  v("enabled", s.enabled);
+  v("dir", s.dir);
+}
+
 // Ranges and meanings: see the top of this file.
 struct SystemConfig {
   Network network = Network::kEmulated;
@@ -71,6 +91,7 @@ struct SystemConfig {
   // completes when every process has published it, every topic reliable; the run reproduces
   // datri-eval's episodes exactly. Emulated network only.
   bool lockstep = false;
+  SecurityConfig security;
 
   bool operator==(const SystemConfig&) const = default;
 };
@@ -82,6 +103,12 @@ void CheckDdsOverrides(std::string_view field, const std::map<std::string, std::
 // Online training needs the acting policy's log-probabilities, which the scripted baseline has
 // not: refused under the policy's field (a sibling of `field`).
 void CheckOnlineTraining(std::string_view field, bool on, const std::string& policy);
+
+// Highest DDS domain id a secured participant may join (Cyclone's access control refuses more).
+inline constexpr int kMaxSecuredDomainId = 230;
+// DDS Security (`secured`) needs one vendor for every process and a domain id of at most
+// kMaxSecuredDomainId: refused under `field` (the switch that turned security on) otherwise.
+void CheckSecuredSystem(std::string_view field, bool secured, const SystemConfig& s);
 
 // Field visitor (agents/core/base/config_fields.h).
 template <ConfigOf<SystemConfig> C, class V>
@@ -107,6 +134,9 @@ void VisitFields(C& s, V& v) {
     if (on && s.network != Network::kEmulated)
       throw ConfigError(field, "needs network: emulated (the channel paces the steps)");
   });
+  v("security", s.security, [&s](std::string_view field, const SecurityConfig& security) {
+    CheckSecuredSystem(std::string(field) + ".enabled", security.enabled, s);
+  });
 }
 
 struct Scenario {
@@ -116,6 +146,7 @@ struct Scenario {
   // Policy path resolved against the scenario file's folder ("scripted" kept as is).
   std::string PolicyPath() const;
   std::string TrainerConfigPath() const;  // "" when system.trainer_config is empty
+  std::string SecurityDirPath() const;    // "" when system.security.dir is empty
   // A path from the scenario file: as given when absolute or existing from the working
   // directory, else relative to the scenario file's folder.
   std::string FilePath(const std::string& path) const;

@@ -56,3 +56,28 @@ if(TARGET datri_bus_fastdds)
     PROPERTIES LABELS conformance TIMEOUT 60 ENVIRONMENT
     "FASTRTPS_DEFAULT_PROFILES_FILE=${CMAKE_CURRENT_SOURCE_DIR}/fastdds_profiles_test.xml")
 endif()
+
+# DDS Security per vendor: certificates from deploy/security/make-certs.sh, each participant a
+# datri_security_peer process. One process runs every case (the cases of a vendor share one run
+# of the peers), on DDS domains 46..49.
+if(TARGET datri_bus_fastdds OR TARGET datri_bus_cyclonedds)
+  add_executable(datri_security_peer security_peer.cc)
+  datri_target_defaults(datri_security_peer)
+  target_link_libraries(datri_security_peer PRIVATE datri_bus)
+
+  add_executable(bus_security_test security_test.cc)
+  datri_target_defaults(bus_security_test)
+  target_link_libraries(bus_security_test PRIVATE datri_bus GTest::gtest_main)
+  target_compile_definitions(bus_security_test PRIVATE
+    DATRI_SECURITY_PEER="$<TARGET_FILE:datri_security_peer>"
+    DATRI_MAKE_CERTS="${PROJECT_SOURCE_DIR}/deploy/security/make-certs.sh")
+  if(TARGET datri_bus_fastdds)
+    target_compile_definitions(bus_security_test PRIVATE DATRI_TEST_FASTDDS=1)
+  endif()
+  if(TARGET datri_bus_cyclonedds)
+    target_compile_definitions(bus_security_test PRIVATE DATRI_TEST_CYCLONEDDS=1)
+  endif()
+  add_dependencies(bus_security_test datri_security_peer)
+  add_test(NAME bus_security_test COMMAND bus_security_test)
+  set_tests_properties(bus_security_test PROPERTIES LABELS "conformance;security" TIMEOUT 180)
+endif()

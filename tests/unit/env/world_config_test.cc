@@ -95,6 +95,7 @@ runtime::Scenario NonDefaultScenario() {
   y.seed = 99;
   y.curriculum_level = s.env.curriculum.pinned_level;  // and the pinned level from this
   y.settle_s = 3.0;
+  y.security = {true, "certs"};
   return s;
 }
 
@@ -157,6 +158,17 @@ TEST(ScenarioConfig, ErrorsNameTheFullPath) {
             "env.num_agents: value 17 outside valid range [2, 16]");
   EXPECT_EQ(ScenarioError("system: {network: direct, lockstep: true}"),
             "system.lockstep: needs network: emulated (the channel paces the steps)");
+  EXPECT_EQ(ScenarioError("system: {dds_override: {agent_1: cyclonedds}, security: {enabled: true}}"),
+            "system.security.enabled: DDS Security needs one vendor for every process, but agent_1 "
+            "uses cyclonedds and the others fastdds: secured Fast DDS 2.9 and Cyclone DDS 0.10 "
+            "participants fail their handshake whenever Fast DDS begins it (deploy/README.md, "
+            "\"DDS Security\")");
+  EXPECT_EQ(ScenarioError("system: {dds_override: {agent_1: fastdds}, security: {enabled: true}}"),
+            "<no error>");
+  EXPECT_EQ(ScenarioError("system: {domain_id: 231, security: {enabled: true}}"),
+            "system.security.enabled: DDS Security needs a domain id of at most 230, but "
+            "system.domain_id is 231 (the governance of make-certs.sh covers 0..230)");
+  EXPECT_EQ(ScenarioError("system: {domain_id: 231, security: {enabled: false}}"), "<no error>");
   EXPECT_EQ(ScenarioError("sytem: {}"), "sytem: unknown field (did you mean 'system'?)");
   EXPECT_EQ(ScenarioError("[1, 2]"), "<root>: scenario must be a mapping");
   // system.episode_s replaces env.episode_s before the one validation: 10 s of 0.5 s steps.
@@ -194,6 +206,16 @@ TEST(ScenarioFile, SetKeysWithOrWithoutTheirSectionGiveTheSameScenario) {
             "episode_s: is a field of several sections; write system.episode_s or env.episode_s");
   EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(file, {"episods=5"}); }),
             "episods: unknown section or field (did you mean 'episodes'?)");
+}
+
+// The certificates' folder is found from the scenario file, as its policy is.
+TEST(ScenarioFile, SecurityDirIsRelativeToTheScenarioFile) {
+  const std::string dir = std::string(DATRI_SOURCE_DIR) + "/deploy/scenarios";
+  const runtime::Scenario s = runtime::LoadScenario(
+      dir + "/smoke.yaml", {"system.security.enabled=true", "system.security.dir=no_such_certs"});
+  EXPECT_TRUE(s.system.security.enabled);
+  EXPECT_EQ(s.SecurityDirPath(), dir + "/no_such_certs");
+  EXPECT_EQ(runtime::LoadScenario(dir + "/smoke.yaml").SecurityDirPath(), "");
 }
 
 // A scenario file in a fresh folder (removed at the end of the test).
