@@ -59,7 +59,7 @@ endif()
 
 # DDS Security per vendor: certificates from deploy/security/make-certs.sh, each participant a
 # datri_security_peer process. One process runs every case (the cases of a vendor share one run
-# of the peers), on DDS domains 46..49.
+# of the peers), on DDS domains 56 and 57.
 if(TARGET datri_bus_fastdds OR TARGET datri_bus_cyclonedds)
   add_executable(datri_security_peer security_peer.cc)
   datri_target_defaults(datri_security_peer)

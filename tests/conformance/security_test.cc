@@ -42,7 +42,7 @@ namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 using std::chrono::steady_clock;
 
-constexpr uint32_t kFirstDomain = 46;  // 46..49, one per vendor pair, unique to this binary
+constexpr uint32_t kFirstDomain = 56;  // 56, 57: one per vendor, unique to this binary
 constexpr uint32_t kGenuine = 1, kPlain = 2, kAgent = 3, kForged = 4, kForeign = 5;
 // Readers outlast writers, which start after them: every writer's samples have a reader.
 constexpr double kReaderS = 12.0;

@@ -179,3 +179,30 @@ if(TARGET datri-eval)
     set_tests_properties(integration_lockstep_${_name} PROPERTIES LABELS integration TIMEOUT 120)
   endforeach()
 endif()
+
+# DDS Security on the whole system (security_test.sh): a secured lockstep run is the unsecured
+# run (trace and metrics.json), an unsecured listener reads nothing of it, an estimator without
+# the permission to publish its estimates fails by name, mixed vendors are refused. Certificates
+# from deploy/security/make-certs.sh. DDS domains 210 (Fast DDS) and 211 (Cyclone DDS).
+if(TARGET datri_security_peer)
+  set(_sec ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh)
+  set(_peer $<TARGET_FILE:datri_security_peer>)
+  set(_sec_cases)
+  if(DATRI_WITH_FASTDDS)
+    list(APPEND _sec_cases "fastdds smoke.yaml 210")
+  endif()
+  if(DATRI_WITH_CYCLONEDDS)
+    list(APPEND _sec_cases "cyclonedds smoke_cyclonedds.yaml 211")
+  endif()
+  foreach(_case IN LISTS _sec_cases)
+    separate_arguments(_c UNIX_COMMAND "${_case}")
+    list(GET _c 0 _name)
+    list(GET _c 1 _file)
+    list(GET _c 2 _domain)
+    add_test(NAME integration_security_${_name}
+             COMMAND ${_sec} ${_launch} ${_peer} ${_sc}/${_file} ${_sc}/smoke_mixed.yaml ${_domain})
+    set_tests_properties(integration_security_${_name} PROPERTIES
+                         LABELS "integration;security" TIMEOUT 180
+                         ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endforeach()
+endif()
