@@ -36,6 +36,8 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen cyclonedds-dev cyclonedds-tools
   # scripts: the LAN and e2e tests use these (namespaces, kernel loss, report formatting)
   iproute2 iptables procps python3
+  # DDS Security: deploy/security/make-certs.sh makes the test CA and signs with it
+  openssl
 )
 
 # tests and benchmarks; OpenCV (core, calib3d) is their reference for the camera model and the

@@ -25,9 +25,11 @@
 //       dir: certs             # what deploy/security/make-certs.sh wrote (relative: to the file)
 //     DATRI_DDS_SECURITY=on|off and DATRI_DDS_SECURITY_DIR override both. Each process uses the
 //     certificate and permissions of its process name; the permissions let it publish only the
-//     topics it writes and subscribe those it reads. Both vendors, not one mixed with the other.
+//     topics it writes and subscribe those it reads. Either vendor, but one for every process
+//     (secured Fast DDS and Cyclone DDS do not interoperate) and a domain_id of at most 230.
 //
-// Process names (for dds_override and logs): target, channel, estimator, agent_<i>, launcher.
+// Process names (for dds_override, logs and the certificates of system.security): target,
+// channel, estimator, agent_<i>, launcher, trainer.
 //
 // Clocks. Every process stamps gen_time_ns with the wall clock (system_clock, ns since the
 // epoch). Simulated time of an episode is t_sim = (wall_ns - start_time_ns) * time_scale / 1e9

@@ -81,7 +81,8 @@ runtime::Scenario NonDefaultScenario() {
   runtime::SystemConfig& y = s.system;
   y.network = runtime::Network::kDirect;
   y.dds = "cyclonedds";
-  y.dds_override = {{"channel", "fastdds"}, {"agent_1", "fastdds"}};
+  // The vendor of dds: security (on below) needs one vendor for all.
+  y.dds_override = {{"channel", "cyclonedds"}, {"agent_1", "cyclonedds"}};
   y.domain_id = 42;
   y.policy = "policies/x.policy";
   y.episodes = 7;
