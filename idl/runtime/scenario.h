@@ -23,8 +23,16 @@
 //     restart: never           # never: a failed process stops the run (exit 1) | on-failure:
 //                              # datri-launch restarts it with --resume and the run goes on
 //     max_restarts: 3          # on-failure: restarts allowed per process, [1, 100]
+//     security:                # DDS Security, builtin plugins (deploy/README.md, "DDS Security")
+//       enabled: false         # authenticated, access-controlled, encrypted participants
+//       dir: certs             # what deploy/security/make-certs.sh wrote (relative: to the file)
+//     DATRI_DDS_SECURITY=on|off and DATRI_DDS_SECURITY_DIR override both. Each process uses the
+//     certificate and permissions of its process name; the permissions let it publish only the
+//     topics it writes and subscribe those it reads. Either vendor, but one for every process
+//     (secured Fast DDS and Cyclone DDS do not interoperate) and a domain_id of at most 230.
 //
-// Process names (for dds_override and logs): target, channel, estimator, agent_<i>, launcher.
+// Process names (for dds_override, logs and the certificates of system.security): target,
+// channel, estimator, agent_<i>, launcher, trainer.
 //
 // Clocks. Every process stamps gen_time_ns with the wall clock (system_clock, ns since the
 // epoch). Simulated time of an episode is t_sim = (wall_ns - start_time_ns) * time_scale / 1e9
@@ -49,6 +57,20 @@ enum class Network { kEmulated, kDirect };
 constexpr auto EnumNames(Network) {
   return std::to_array<EnumEntry<Network>>(
       {{Network::kEmulated, "emulated"}, {Network::kDirect, "direct"}});
+}
+
+// DDS Security of every process: see the top of this file.
+struct SecurityConfig {
+  bool enabled = false;
+  std::string dir;
+
+  bool operator==(const SecurityConfig&) const = default;
+};
+
+template <ConfigOf<SecurityConfig> C, class V>
+void VisitFields(C& s, V& v) {
+  v("enabled", s.enabled);
+  v("dir", s.dir);
 }
 
 // Ranges and meanings: see the top of this file.
@@ -84,6 +106,7 @@ struct SystemConfig {
   // each node's header for what it continues and what it sits out.
   Restart restart = Restart::kNever;
   int max_restarts = 3;
+  SecurityConfig security;
 
   bool operator==(const SystemConfig&) const = default;
 };
@@ -95,6 +118,12 @@ void CheckDdsOverrides(std::string_view field, const std::map<std::string, std::
 // Online training needs the acting policy's log-probabilities, which the scripted baseline has
 // not: refused under the policy's field (a sibling of `field`).
 void CheckOnlineTraining(std::string_view field, bool on, const std::string& policy);
+
+// Highest DDS domain id a secured participant may join (Cyclone's access control refuses more).
+inline constexpr int kMaxSecuredDomainId = 230;
+// DDS Security (`secured`) needs one vendor for every process and a domain id of at most
+// kMaxSecuredDomainId: refused under `field` (the switch that turned security on) otherwise.
+void CheckSecuredSystem(std::string_view field, bool secured, const SystemConfig& s);
 
 // Field visitor (agents/core/base/config_fields.h).
 template <ConfigOf<SystemConfig> C, class V>
@@ -127,6 +156,9 @@ void VisitFields(C& s, V& v) {
                                "a step a process lost (use restart: never with lockstep)");
   });
   v("max_restarts", s.max_restarts, Range(1, 100));
+  v("security", s.security, [&s](std::string_view field, const SecurityConfig& security) {
+    CheckSecuredSystem(std::string(field) + ".enabled", security.enabled, s);
+  });
 }
 
 struct Scenario {
@@ -136,6 +168,7 @@ struct Scenario {
   // Policy path resolved against the scenario file's folder ("scripted" kept as is).
   std::string PolicyPath() const;
   std::string TrainerConfigPath() const;  // "" when system.trainer_config is empty
+  std::string SecurityDirPath() const;    // "" when system.security.dir is empty
   // A path from the scenario file: as given when absolute or existing from the working
   // directory, else relative to the scenario file's folder.
   std::string FilePath(const std::string& path) const;
