@@ -10,7 +10,7 @@
 #   --set key=value     scenario override (repeatable), as for datri-launch
 #   -h, --help          this text
 #
-# The scenario's episode count is raised so that the run lasts at least M minutes. Every
+# The scenario's episode count is raised to the maximum: the run lasts M minutes. Every
 # interval, for each process datri-launch started: resident memory (VmRSS) and CPU time
 # (utime + stime) from /proc, one CSV row each (soak.csv: t_s, process, pid, rss_kb, cpu_s).
 # At the end, soak.md tabulates per process: RSS at the first sample, the last and the maximum,
@@ -45,16 +45,16 @@ out=$(cd "$out" && pwd)
 csv=$out/soak.csv
 hz=$(getconf CLK_TCK)
 
-# Enough episodes for the whole run, whatever their length.
+# Enough episodes for the whole run, however early they end (a termination ends one early).
 "$launch" -c "$config" "${sets[@]}" --print-config >"$out/scenario.yaml"
 # top-level SECTION's KEY in the printed scenario (two-space indented children).
 field() { awk -v s="$1:" -v k="  $2:" '/^[^ #]/ {in_s = ($1 == s)} in_s && index($0, k) == 1 {print $2; exit}' "$out/scenario.yaml"; }
 episode_s=$(field system episode_s)
 python3 -c "import sys; sys.exit(float('$episode_s') > 0)" && episode_s=$(field env episode_s)
 scale=$(field system time_scale)
-episodes=$(python3 -c "import math; print(min(100000, math.ceil($minutes * 60 * $scale / $episode_s) + 5))")
+episodes=100000
 
-echo "soak: $config for $minutes min ($episodes episodes of ${episode_s} s at time scale $scale), sampling every ${interval} s into $csv"
+echo "soak: $config for $minutes min (episodes of up to ${episode_s} s at time scale $scale), sampling every ${interval} s into $csv"
 "$launch" -c "$config" "${sets[@]}" --set "system.output=$out/run" --set "system.episodes=$episodes" \
   --no-figures "${extra[@]}" >"$out/launch.log" 2>&1 &
 lpid=$!

@@ -16,7 +16,6 @@
 #include "agents/core/record.h"
 #include "agents/world/curriculum.h"
 #include "agents/world/seeds.h"
-#include "estimator/core/metrics.h"
 
 namespace datri::channel {
 
@@ -24,11 +23,7 @@ using Clock = std::chrono::steady_clock;
 using world::CurriculumDim;
 
 namespace {
-double Pct(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return estimator::Percentile(v, p);
-}
+double Pct(const LogHistogram& h, double p) { return h.Percentile(p); }
 void AddCounters(StreamCounters& a, const StreamCounters& b) {
   a.offered += b.offered;
   a.transmitted += b.transmitted;
@@ -205,8 +200,8 @@ void ChannelNode::Release(double now, std::int64_t now_ns) {
     const Packet& p = l.stream->held();
     const double scheduled = l.stream->held_arrival_time();
     if (!sc_.system.lockstep && scheduled > 0.0)
-      added_latency_ns_.push_back((now - scheduled) / clock_.scale * 1e9);
-    if (l.stream->held_gen_time() > -0.5) l.latency_s.push_back(now - l.stream->held_gen_time());
+      added_latency_ns_.Add((now - scheduled) / clock_.scale * 1e9);
+    if (l.stream->held_gen_time() > -0.5) l.latency_s.Add(now - l.stream->held_gen_time());
     bus::LinkAgentState ls{l.dst, l.src, now_ns, p.state};
     bus::LinkDetection ld{l.dst, l.src, now_ns, p.det};
     clean_state_pub_.Publish(ls);
@@ -255,15 +250,14 @@ void ChannelNode::WriteReport() const {
   j["restarts"] = restarts_;
   j["added_latency_wall_ms"] = {{"p50", Pct(added_latency_ns_, 50) * 1e-6},
                                 {"p99", Pct(added_latency_ns_, 99) * 1e-6},
-                                {"n", added_latency_ns_.size()}};
+                                {"n", added_latency_ns_.count()}};
   j["time_scale"] = sc_.system.time_scale;
   j["rejected_inputs"] = rejected_.total();
   j["rejected_inputs_by_reason"] = rejected_.ByName();
   for (const Link& l : links_) {
     StreamCounters c = l.total;
     AddCounters(c, l.stream->counters());
-    double mean = 0.0;
-    for (double x : l.latency_s) mean += x / static_cast<double>(l.latency_s.size());
+    const double mean = l.latency_s.mean();
     j["links"].push_back({{"src", l.src},
                           {"dst", l.dst},
                           {"offered", c.offered},
@@ -356,7 +350,7 @@ int ChannelNode::Run() {
   spdlog::info(
       "channel: added latency p50 {:.3f} ms p99 {:.3f} ms (wall, {} releases); {} rejected{}",
       Pct(added_latency_ns_, 50) * 1e-6, Pct(added_latency_ns_, 99) * 1e-6,
-      added_latency_ns_.size(), rejected_.total(),
+      added_latency_ns_.count(), rejected_.total(),
       rejected_.total() ? " (" + rejected_.Summary() + ")" : std::string());
   return code;
 }

@@ -32,6 +32,7 @@
 #include <memory>
 #include <vector>
 
+#include "agents/core/base/log_histogram.h"
 #include "agents/world/perception.h"
 #include "idl/runtime/episode_gate.h"
 #include "idl/runtime/node_support.h"
@@ -57,7 +58,9 @@ class ChannelNode {
     std::uint32_t src = 0, dst = 0;
     std::unique_ptr<Stream> stream;
     StreamCounters total{};  // over finished episodes
-    std::vector<double> latency_s;  // release - generation [simulated s], delivered packets
+    // Release - generation [simulated s] of the delivered packets: fixed memory, however long
+    // the run (1 us .. 1000 s, 1 % bins).
+    LogHistogram latency_s{1e-6, 1e3};
     double aoi_sum = 0.0;
     std::uint64_t aoi_n = 0;
   };
@@ -101,7 +104,7 @@ class ChannelNode {
   std::uint32_t next_step_ = 0;  // lockstep: next step to complete
   std::optional<std::uint32_t> end_after_step_;  // lockstep: the ended episode's last step
   std::map<std::uint32_t, std::uint32_t> released_;  // receiver -> packets released this step
-  std::vector<double> added_latency_ns_;
+  LogHistogram added_latency_ns_{1e2, 1e11};  // wall ns, 0.1 us .. 100 s
   runtime::EpisodeGate episode_gate_;
   runtime::RejectCounts rejected_;
   std::uint64_t stats_seq_ = 0;

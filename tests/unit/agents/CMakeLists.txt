@@ -20,3 +20,9 @@ add_executable(agents_base_progress_test progress_test.cc)
 datri_target_defaults(agents_base_progress_test)
 target_link_libraries(agents_base_progress_test PRIVATE datri_progress GTest::gtest_main)
 gtest_discover_tests(agents_base_progress_test PROPERTIES LABELS unit)
+
+# Fixed-memory percentiles against sorting the whole sample.
+add_executable(agents_base_histogram_test log_histogram_test.cc)
+datri_target_defaults(agents_base_histogram_test)
+target_link_libraries(agents_base_histogram_test PRIVATE datri_base datri_estimator_core GTest::gtest_main)
+gtest_discover_tests(agents_base_histogram_test PROPERTIES LABELS unit)
