@@ -115,9 +115,8 @@ bool AgentNode::FollowEpisode(const bus::Episode& ep) {
 }
 
 bool AgentNode::JoinedLate(const bus::Episode& ep) {
-  if (sc_.system.lockstep) return false;
   if (late_skipped_.count(ep.episode_id) > 0) return true;
-  if (ep.start_time_ns + 1'000'000'000 >= started_ns_) return false;
+  if (!runtime::JoinedUnderWay(sc_, ep, started_ns_)) return false;
   late_skipped_.insert(ep.episode_id);
   spdlog::warn("agent {}: joined episode {} {:.1f} s after its start; sitting it out", id_,
                ep.episode_id, (started_ns_ - ep.start_time_ns) * 1e-9);

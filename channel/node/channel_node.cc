@@ -23,7 +23,6 @@ using Clock = std::chrono::steady_clock;
 using world::CurriculumDim;
 
 namespace {
-double Pct(const LogHistogram& h, double p) { return h.Percentile(p); }
 void AddCounters(StreamCounters& a, const StreamCounters& b) {
   a.offered += b.offered;
   a.transmitted += b.transmitted;
@@ -227,8 +226,8 @@ void ChannelNode::PublishStats() {
     s.sent = c.transmitted;
     s.dropped = c.dropped_loss + c.dropped_overflow;
     s.delivered = c.delivered;
-    s.latency_p50_ns = static_cast<std::int64_t>(Pct(l.latency_s, 50) * 1e9);
-    s.latency_p99_ns = static_cast<std::int64_t>(Pct(l.latency_s, 99) * 1e9);
+    s.latency_p50_ns = static_cast<std::int64_t>(l.latency_s.Percentile(50) * 1e9);
+    s.latency_p99_ns = static_cast<std::int64_t>(l.latency_s.Percentile(99) * 1e9);
     s.mean_aoi_ns = l.aoi_n ? static_cast<std::int64_t>(l.aoi_sum / l.aoi_n * 1e9) : 0;
     stats_pub_.Publish(s);
   }
@@ -248,8 +247,8 @@ void ChannelNode::Resume() {
 void ChannelNode::WriteReport() const {
   nlohmann::json j;
   j["restarts"] = restarts_;
-  j["added_latency_wall_ms"] = {{"p50", Pct(added_latency_ns_, 50) * 1e-6},
-                                {"p99", Pct(added_latency_ns_, 99) * 1e-6},
+  j["added_latency_wall_ms"] = {{"p50", added_latency_ns_.Percentile(50) * 1e-6},
+                                {"p99", added_latency_ns_.Percentile(99) * 1e-6},
                                 {"n", added_latency_ns_.count()}};
   j["time_scale"] = sc_.system.time_scale;
   j["rejected_inputs"] = rejected_.total();
@@ -267,8 +266,8 @@ void ChannelNode::WriteReport() const {
                           {"delivered", c.delivered},
                           {"discarded_stale", c.discarded_stale},
                           {"latency_mean_ms", mean * 1e3},
-                          {"latency_p50_ms", Pct(l.latency_s, 50) * 1e3},
-                          {"latency_p99_ms", Pct(l.latency_s, 99) * 1e3},
+                          {"latency_p50_ms", l.latency_s.Percentile(50) * 1e3},
+                          {"latency_p99_ms", l.latency_s.Percentile(99) * 1e3},
                           {"mean_aoi_ms", l.aoi_n ? l.aoi_sum / l.aoi_n * 1e3 : 0.0}});
   }
   AddBuildInfo(j);
@@ -349,7 +348,7 @@ int ChannelNode::Run() {
   if (sc_.system.lockstep) std::this_thread::sleep_for(std::chrono::milliseconds(500));
   spdlog::info(
       "channel: added latency p50 {:.3f} ms p99 {:.3f} ms (wall, {} releases); {} rejected{}",
-      Pct(added_latency_ns_, 50) * 1e-6, Pct(added_latency_ns_, 99) * 1e-6,
+      added_latency_ns_.Percentile(50) * 1e-6, added_latency_ns_.Percentile(99) * 1e-6,
       added_latency_ns_.count(), rejected_.total(),
       rejected_.total() ? " (" + rejected_.Summary() + ")" : std::string());
   return code;

@@ -90,10 +90,8 @@ bool EstimatorNode::JoinedLate(const bus::Episode& ep) {
   // On the wall clock an episode that began well before this process did (a restart; Episode
   // is transient-local) would be scored from whatever is left of it: a phantom episode. The
   // next one is scored whole.
-  if (sc_.system.lockstep) return false;
   if (late_skipped_.count(ep.episode_id) > 0) return true;
-  const std::int64_t slack_ns = 1'000'000'000;
-  if (ep.start_time_ns + slack_ns >= started_ns_) return false;
+  if (!runtime::JoinedUnderWay(sc_, ep, started_ns_)) return false;
   late_skipped_.insert(ep.episode_id);
   spdlog::warn("estimator: joined episode {} {:.1f} s after its start; it is not scored",
                ep.episode_id, (started_ns_ - ep.start_time_ns) * 1e-9);

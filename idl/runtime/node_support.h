@@ -141,6 +141,13 @@ bool PlausibleStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_ns)
 // The same for a stamp on the wall clock in lockstep too (Episode messages).
 bool PlausibleWallStamp(std::int64_t stamp_ns, std::int64_t now_ns);
 
+// Off lockstep: `ep` started more than 1 s before a process that started at started_ns (a
+// restart; Episode is transient-local, so its history reaches a late joiner). Such an episode
+// is not joined: its remainder would be scored or trained on as if it were whole.
+inline bool JoinedUnderWay(const Scenario& s, const bus::Episode& ep, std::int64_t started_ns) {
+  return !s.system.lockstep && ep.start_time_ns + 1'000'000'000 < started_ns;
+}
+
 // |norm(q) - 1| above this is no attitude (every sender writes a normalised quaternion).
 inline constexpr double kQuaternionNormTolerance = 1e-3;
 bool UnitQuaternion(const bus::AgentState& m);

@@ -294,8 +294,7 @@ int TrainerNode::Run(bus::Bus& bus) {
       }
       idle_deadline = Clock::now() + idle;
       if (e.phase == static_cast<std::uint8_t>(bus::EpisodePhase::kStart) &&
-          e.start_time_ns + 1'000'000'000 < started_ns_ && !sc_.system.lockstep &&
-          late_.insert(e.episode_id).second) {
+          runtime::JoinedUnderWay(sc_, e, started_ns_) && late_.insert(e.episode_id).second) {
         spdlog::warn("trainer: joined episode {} after its start; its transitions are dropped",
                      e.episode_id);
         std::erase_if(open_, [&](const auto& o) { return o.first.first == e.episode_id; });
