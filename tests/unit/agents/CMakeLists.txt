@@ -26,3 +26,9 @@ add_executable(agents_base_histogram_test log_histogram_test.cc)
 datri_target_defaults(agents_base_histogram_test)
 target_link_libraries(agents_base_histogram_test PRIVATE datri_base datri_estimator_core GTest::gtest_main)
 gtest_discover_tests(agents_base_histogram_test PROPERTIES LABELS unit)
+
+# The generator's normal variates against the normal's closed forms (CDF, tails, moments).
+add_executable(agents_base_rng_test rng_test.cc)
+datri_target_defaults(agents_base_rng_test)
+target_link_libraries(agents_base_rng_test PRIVATE datri_base GTest::gtest_main)
+gtest_discover_tests(agents_base_rng_test PROPERTIES LABELS unit)
