@@ -16,6 +16,7 @@ constexpr int kEgoDim = 12;
 constexpr int kDetDim = 4;
 constexpr int kMateBaseDim = 15;
 constexpr int kTriDim = 5;
+constexpr int kTrackDim = 9;
 
 float F(double x) { return static_cast<float>(x); }
 
@@ -93,6 +94,7 @@ std::vector<ObsBlock> FrameLayout(int num_agents, const ObservationConfig& confi
     blocks.push_back({"mate" + std::to_string(m), kMateBaseDim + (config.use_aoi ? 1 : 0)});
   blocks.push_back(
       {config.monocular_fallback ? "triangulation_or_monocular" : "triangulation", kTriDim});
+  if (config.use_track) blocks.push_back({"track", kTrackDim});
   blocks.push_back({"prev_action", static_cast<int>(kActionDim)});
   return blocks;
 }
@@ -125,7 +127,7 @@ std::string PolicyLayoutMismatch(const std::vector<PolicyObsField>& recorded,
 
 int FrameDim(int num_agents, const ObservationConfig& config) {
   return kEgoDim + kDetDim + (num_agents - 1) * (kMateBaseDim + (config.use_aoi ? 1 : 0)) +
-         kTriDim + static_cast<int>(kActionDim);
+         kTriDim + (config.use_track ? kTrackDim : 0) + static_cast<int>(kActionDim);
 }
 
 int ObservationDim(int num_agents, const ObservationConfig& config) {
@@ -181,6 +183,20 @@ void EncodeFrame(const AgentView& view, const AgentConfig& agent, const Observat
     *o++ = 1.0f;
   } else {
     for (int k = 0; k < kTriDim; ++k) *o++ = 0.0f;
+  }
+  if (config.use_track) {
+    const TrackView& t = view.track;
+    if (t.valid) {
+      *o++ = 1.0f;
+      for (int k = 0; k < 3; ++k) *o++ = F((t.p_W[k] - e.p_W[k]) / L);
+      *o++ = F(t.v_W[0] / d.vel_xy_scale);
+      *o++ = F(t.v_W[1] / d.vel_xy_scale);
+      *o++ = F(t.v_W[2] / d.vel_z_scale);
+      *o++ = F(std::clamp(std::log10(std::max(t.sigma_m, 1e-9)), -2.0, 2.0) / 2.0);
+      *o++ = F(std::min(t.age_s / config.aoi_scale_s, config.aoi_clip));
+    } else {
+      for (int k = 0; k < kTrackDim; ++k) *o++ = 0.0f;
+    }
   }
   for (std::size_t k = 0; k < kActionDim; ++k) *o++ = F(view.prev_action[k]);
   DATRI_ASSERT(o - out == FrameDim(view.num_agents, config), "observation layout mismatch");

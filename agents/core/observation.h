@@ -16,8 +16,12 @@
 //   triangulation    5  valid, (p_est - p_i)/L (3), clip(log10(sqrt tr Sigma), -2, 2)/2;
 //                       zeros without a triangulation, or with observation.monocular_fallback
 //                       the mean monocular estimate: 0, (p_mono - p_i)/L (3), 1 (zeros if none)
+//   track            9  only with observation.use_track: valid, (p_track - p_i)/L (3), v_track/6 (3),
+//                       clip(log10(sqrt tr P_pos), -2, 2)/2, min(age / aoi_scale, aoi_clip): the
+//                       estimator's track of the step before, predicted to this step (zeros
+//                       without a track)
 //   prev_action      7
-// With C = 2 and AoI: 12 + 4 + 16 + 5 + 7 = 44 values. L = observation.position_scale_m.
+// With C = 2 and AoI: 12 + 4 + 16 + 5 + 7 = 44 values (53 with the track). L = observation.position_scale_m.
 // Frame stacking (K frames, skip S) concatenates the frames of steps k, k-S, ..., k-(K-1)S,
 // newest first.
 #pragma once
@@ -44,6 +48,16 @@ struct HeldRecord {
   double aoi_s = 0.0;  // receiver time - generation time of the held record [s]
 };
 
+// The estimator's target track as an agent receives it (observation.use_track), predicted to
+// the view's time (world::TrackForView).
+struct TrackView {
+  bool valid = false;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // m
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // m/s
+  double sigma_m = 0.0;  // sqrt(trace) of the predicted position covariance
+  double age_s = 0.0;    // view time - generation time of the newest record in the track
+};
+
 struct AgentView {
   int self = 0;        // agent id i
   int num_agents = 2;  // C
@@ -51,6 +65,7 @@ struct AgentView {
   std::array<HeldRecord, kMaxAgents - 1> mates{};  // C - 1 used, ids ascending without self
   estimator::TriangulationResult tri;              // from ego and mates with detections
   int tri_rays = 0;                                // rays that went into tri
+  TrackView track;                                 // observation.use_track only
   Action prev_action{};
 };
 

@@ -20,6 +20,10 @@ struct ObservationConfig {
   // Without a triangulation, fill its block with the mean monocular estimate of the held
   // detections (flag 0, uncertainty slot 1) instead of zeros; not in the paper, off by default.
   bool monocular_fallback = false;
+  // Add the estimator's target track (TargetTrack of the step before, predicted to this step)
+  // to the observation: where the target is now, its velocity, uncertainty and the age of the
+  // newest record in it. Beyond the paper; off by default (another policy layout when on).
+  bool use_track = false;
 
   bool operator==(const ObservationConfig&) const = default;
 };
@@ -73,6 +77,7 @@ void VisitFields(C& c, V& v) {
   v("aoi_clip", c.aoi_clip, Above(0.0));
   v("position_scale_m", c.position_scale_m, Above(0.0));
   v("monocular_fallback", c.monocular_fallback);
+  v("use_track", c.use_track);
 }
 
 template <ConfigOf<RewardConfig> C, class V>

@@ -14,6 +14,7 @@
 #include "agents/core/scripted_policy.h"
 #include "agents/world/global_state.h"
 #include "agents/world/seeds.h"
+#include "agents/world/tracking.h"
 #include "idl/runtime/policy_weights.h"
 
 namespace datri::agents {
@@ -50,6 +51,8 @@ AgentNode::AgentNode(const runtime::Scenario& scenario, bus::Bus& bus, int id)
     link_det_sub_[kClean].emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkCleanDetection));
   }
   if (sc_.system.lockstep) step_done_sub_.emplace(bus.Subscriber<bus::StepDone>(bus::kTopicStepDone));
+  if (sc_.env.observation.use_track)
+    track_sub_.emplace(bus.Subscriber<bus::TargetTrack>(bus::kTopicTargetTrack));
   if (sc_.system.online_training) {
     gstate_.assign(static_cast<std::size_t>(world::GlobalStateDim(n_)), 0.0f);
     prev_gstate_ = gstate_;
@@ -66,7 +69,8 @@ AgentNode::AgentNode(const runtime::Scenario& scenario, bus::Bus& bus, int id)
         PolicyLayoutMismatch(policy_->obs_layout(), ObservationLayout(n_, sc_.env.observation));
     if (!mismatch.empty())
       throw datri::ConfigError("system.policy",
-                               mismatch + " (check env.observation.monocular_fallback)");
+                               mismatch +
+                                   " (check env.observation.monocular_fallback and use_track)");
     hidden_.assign(static_cast<std::size_t>(policy_->hidden_size()), 0.0f);
   }
   sample_ = sc_.system.online_training || !sc_.system.deterministic;
@@ -178,6 +182,7 @@ void AgentNode::StartEpisode(const bus::Episode& ep) {
   for (auto& p : pairing_) p.Clear();
   truth_.clear();
   pruned_ = {};
+  tracks_.clear();
   announced_.clear();
   arrived_.clear();
   lost_s_ = {};
@@ -278,7 +283,43 @@ void AgentNode::Accept(int path, const bus::AgentState& s, const bus::Detection&
   }
 }
 
+void AgentNode::TakeTracks() {
+  if (!track_sub_) return;
+  for (const auto& m : track_sub_->Take()) {
+    const runtime::RejectReason why = runtime::Inspect(sc_, m, runtime::WallNowNs());
+    if (why != runtime::RejectReason::kNone || !in_episode_ ||
+        m.episode_id != episode_.episode_id) {
+      Drop(m.episode_id, why);
+      continue;
+    }
+    if (m.step > episode_.steps) {
+      rejected_.Add(runtime::RejectReason::kBadStep);
+      continue;
+    }
+    estimator::TrackEstimate& t = tracks_[m.step];
+    t.valid = m.valid;
+    for (int c = 0; c < 3; ++c) {
+      t.p_W[c] = m.p_W[c];
+      t.v_W[c] = m.v_W[c];
+    }
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b) t.cov(a, b) = m.cov[static_cast<std::size_t>(a * 6 + b)];
+    t.newest_age_s = world::TrackAgeFromWireNs(m.newest_age_ns);
+    t.applied = static_cast<std::int64_t>(m.applied);
+  }
+}
+
+TrackView AgentNode::TrackAt(std::uint32_t step) const {
+  // The newest track of a step before this one (the simulator's: that of step k - 1).
+  auto it = tracks_.lower_bound(step);
+  if (it == tracks_.begin()) return {};
+  --it;
+  return world::TrackForView(sc_.env, it->second, static_cast<int>(it->first),
+                             static_cast<int>(step));
+}
+
 void AgentNode::ReadTeammates() {
+  TakeTracks();
   for (const auto& s : raw_state_sub_.Take()) TakeRaw(s);
   for (const auto& d : raw_det_sub_.Take()) TakeRaw(d);
   if (step_done_sub_)
@@ -295,6 +336,8 @@ void AgentNode::ReadTeammates() {
 }
 
 bool AgentNode::LockstepComplete(std::uint32_t step) const {
+  // The estimator tracks from step 1 on: the view of step k >= 2 observes its track of k - 1.
+  if (track_sub_ && step >= 2 && tracks_.count(step - 1) == 0) return false;
   auto t = truth_.find(step);
   if (t == truth_.end()) return n_ == 1;
   for (int j = 0; j < n_; ++j)
@@ -426,6 +469,7 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
   AgentView v, cv;
   world::AssembleView(c, id_, ego_noisy, in[kNoisy].data(), action_, v);
   world::AssembleView(c, id_, ego_clean, in[kClean].data(), action_, cv, world::PrivilegedReward(c));
+  if (track_sub_) v.track = TrackAt(ts.step);
   if (!gstate_.empty()) EncodeCriticState(p.detection, ts, v);  // s_k (critic only)
 
   if (k > 0) {
@@ -455,6 +499,9 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
     }
   announced_.erase(announced_.begin(), announced_.upper_bound(ts.step));
   arrived_.erase(arrived_.begin(), arrived_.upper_bound(ts.step));
+  // The newest track before this step is the only one a later step can still use.
+  if (auto keep = tracks_.lower_bound(ts.step); keep != tracks_.begin())
+    tracks_.erase(tracks_.begin(), std::prev(keep));
 
   // Observation o_k and the next action a_k.
   EncodeFrame(v, c.agent, c.observation, c.reward, frame_.data());

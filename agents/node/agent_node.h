@@ -15,6 +15,8 @@
 //           datri/link_clean/detection    the clean path (privileged reward)
 //   reads   datri/lockstep/step_done      lockstep, dst_id == i: the channel's end of each step
 //   reads   datri/policy_weights          online training: applied at the next episode start
+//   reads   datri/target_track            observation.use_track: the estimator's track, newest
+//                                         step before this one (lockstep: that of step k - 1)
 //   writes  datri/agent_state             raw true state, every step (and step 0 as readiness)
 //   writes  datri/detection               raw detection of the TRUE target with camera pose and
 //                                         intrinsics at capture, every step
@@ -61,6 +63,7 @@
 #include "agents/core/policy_file.h"
 #include "agents/world/perception.h"
 #include "agents/world/step_rules.h"
+#include "estimator/core/tracker.h"
 #include "idl/runtime/episode_gate.h"
 #include "idl/runtime/node_support.h"
 #include "idl/runtime/pairing.h"
@@ -96,6 +99,9 @@ class AgentNode {
   void TakeRaw(const bus::AgentState& s);
   void TakeRaw(const bus::Detection& d);
   void TakeLinks(int path);
+  void TakeTracks();
+  // The track the view of step k observes (world::TrackForView); observation.use_track only.
+  TrackView TrackAt(std::uint32_t step) const;
   void Accept(int path, const bus::AgentState& s, const bus::Detection& d);
   bool LockstepComplete(std::uint32_t step) const;
   const AgentState& MateTruth(int j, std::uint32_t step) const;
@@ -128,6 +134,7 @@ class AgentNode {
   std::optional<bus::TopicSubscriber<bus::LinkDetection>> link_det_sub_[2];
   std::optional<bus::TopicSubscriber<bus::StepDone>> step_done_sub_;
   std::optional<bus::TopicSubscriber<bus::PolicyWeights>> weights_sub_;
+  std::optional<bus::TopicSubscriber<bus::TargetTrack>> track_sub_;  // observation.use_track
   bus::TopicPublisher<bus::AgentState> state_pub_;
   bus::TopicPublisher<bus::Detection> det_pub_;
   bus::TopicPublisher<bus::Transition> transition_pub_;
@@ -159,6 +166,7 @@ class AgentNode {
   // teammate whose state of step k is not in yet had no position at all, and the outcome took
   // the origin for it (out of bounds: the agent ended its episode at once, the target did not).
   StepTruth pruned_;
+  std::map<std::uint32_t, estimator::TrackEstimate> tracks_;  // the episode's, by step (use_track)
   std::map<std::uint32_t, std::uint32_t> announced_;    // lockstep: step -> StepDone.released
   std::map<std::uint32_t, std::array<std::uint32_t, 4>> arrived_;  // lockstep: step -> link
                                                                    // messages per topic

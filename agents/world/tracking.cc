@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "agents/core/record.h"
+#include "agents/world/perception.h"
 
 namespace datri::world {
 
@@ -121,6 +122,23 @@ TrackScore ScoreTrack(const estimator::TrackEstimate& t, const Eigen::Vector3d& 
     out.nees = std::isfinite(nees) ? nees : 0.0;
   }
   return out;
+}
+
+agents::TrackView TrackForView(const EnvConfig& c, const estimator::TrackEstimate& t,
+                               int track_step, int step) {
+  agents::TrackView v;
+  if (!t.valid || track_step >= step) return v;
+  const double dt = StepTimeS(c, step) - StepTimeS(c, track_step);
+  estimator::Vector6d x;
+  x << t.p_W, t.v_W;
+  estimator::Matrix6d P = t.cov;
+  estimator::PredictConstantVelocity(dt, c.estimator.tracker.accel_psd, x, P);
+  v.valid = true;
+  v.p_W = x.head<3>();
+  v.v_W = x.tail<3>();
+  v.sigma_m = std::sqrt(std::max(0.0, P.topLeftCorner<3, 3>().trace()));
+  v.age_s = TrackAgeFromWireNs(TrackAgeToWireNs(t.newest_age_s)) + dt;
+  return v;
 }
 
 }  // namespace datri::world

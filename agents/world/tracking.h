@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -67,5 +68,18 @@ struct TrackScore {
   double nees = 0.0;     // e^T P_pos^-1 e when valid (0 if P_pos is singular)
 };
 TrackScore ScoreTrack(const estimator::TrackEstimate& t, const Eigen::Vector3d& p_WT);
+
+// The newest record's age as TargetTrack carries it (whole nanoseconds), and back: the simulator
+// rounds what its agents see of the track as the wire does, so both runtimes observe the same.
+inline std::int64_t TrackAgeToWireNs(double age_s) { return std::llround(age_s * 1e9); }
+inline double TrackAgeFromWireNs(std::int64_t age_ns) { return static_cast<double>(age_ns) * 1e-9; }
+
+// What an agent observes of the estimator's track (observation.use_track): the track `t` as
+// received (its age through the wire's rounding), published at step `track_step`, predicted to
+// `step` by the tracker's constant-velocity model. Invalid when `t` is, or is not older.
+// The simulator gives the agents of step k the track of step k - 1; datri-agent, the newest it
+// holds (in lockstep: that of step k - 1, which it waits for).
+agents::TrackView TrackForView(const EnvConfig& c, const estimator::TrackEstimate& t,
+                               int track_step, int step);
 
 }  // namespace datri::world

@@ -86,6 +86,8 @@ void World::Perceive() {
     }
     const agents::Action& prev = prev_action_[i];
     AssembleView(c, i, noisy_in[i], noisy_in.data(), prev, view_[i]);
+    // track_ is still the step before's: the estimator tracks after the agents have perceived.
+    if (c.observation.use_track) view_[i].track = TrackForView(c, track_.estimate, step_ - 1, step_);
     AssembleView(c, i, clean_in[i], clean_in.data(), prev, clean_view_[i], privileged);
   }
 

@@ -287,7 +287,7 @@ void EstimatorNode::PublishTrack(std::uint32_t step) {
   }
   for (int a = 0; a < 6; ++a)
     for (int b = 0; b < 6; ++b) m.cov[a * 6 + b] = t.cov(a, b);
-  m.newest_age_ns = t.valid ? std::llround(t.newest_age_s * 1e9) : -1;
+  m.newest_age_ns = t.valid ? world::TrackAgeToWireNs(t.newest_age_s) : -1;
   m.applied = static_cast<std::uint64_t>(t.applied);
   track_pub_.Publish(m);
 }

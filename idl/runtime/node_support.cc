@@ -241,6 +241,9 @@ bool Finite(const bus::Detection& m) {
          std::isfinite(m.fy) && std::isfinite(m.cx) && std::isfinite(m.cy);
 }
 bool Finite(const bus::TargetState& m) { return AllFinite(m.p_W) && AllFinite(m.v_W); }
+bool Finite(const bus::TargetTrack& m) {
+  return AllFinite(m.p_W) && AllFinite(m.v_W) && AllFinite(m.cov);
+}
 
 bool PlausibleWallStamp(std::int64_t stamp_ns, std::int64_t now_ns) {
   return stamp_ns <= now_ns || stamp_ns - now_ns <= kFutureStampToleranceNs;
@@ -276,6 +279,14 @@ RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t no
 }
 RejectReason Inspect(const Scenario& s, const bus::TargetState& m, std::int64_t now_ns) {
   if (m.header.source_id != kTargetNodeId) return RejectReason::kForeignSource;
+  if (!Finite(m)) return RejectReason::kNonFinite;
+  if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
+  return RejectReason::kNone;
+}
+
+RejectReason Inspect(const Scenario& s, const bus::TargetTrack& m, std::int64_t now_ns) {
+  if (m.header.source_id != static_cast<std::uint32_t>(s.system.estimator_id))
+    return RejectReason::kForeignSource;
   if (!Finite(m)) return RejectReason::kNonFinite;
   if (!PlausibleStamp(s, m.header.gen_time_ns, now_ns)) return RejectReason::kFutureStamp;
   return RejectReason::kNone;

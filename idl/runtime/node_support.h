@@ -126,6 +126,7 @@ inline constexpr std::uint32_t kTrainerNodeId = 0x80000001u;
 bool Finite(const bus::AgentState& m);
 bool Finite(const bus::Detection& m);
 bool Finite(const bus::TargetState& m);
+bool Finite(const bus::TargetTrack& m);
 
 // How far a wall-clock stamp may lie beyond the receiver's clock: the offset between hosts
 // (milliseconds under NTP, more for a badly synchronised one). A later stamp cannot have been
@@ -161,11 +162,12 @@ std::int64_t HeldStamp(const Scenario& s, std::int64_t gen_ns, std::int64_t now_
 // value (Finite), a generation stamp from the future (PlausibleStamp), for an AgentState a q_WB
 // that is not a unit quaternion. The sender's identity comes first: a TargetState must come from
 // the target (kTargetNodeId), an AgentState or Detection from the agent it describes
-// (header.source_id == agent_id; the channel forwards the original header). Ids and episodes
-// are the node's to check.
+// (header.source_id == agent_id; the channel forwards the original header), a TargetTrack from
+// the estimator (system.estimator_id). Ids and episodes are the node's to check.
 RejectReason Inspect(const Scenario& s, const bus::AgentState& m, std::int64_t now_ns);
 RejectReason Inspect(const Scenario& s, const bus::Detection& m, std::int64_t now_ns);
 RejectReason Inspect(const Scenario& s, const bus::TargetState& m, std::int64_t now_ns);
+RejectReason Inspect(const Scenario& s, const bus::TargetTrack& m, std::int64_t now_ns);
 
 // ---- main() support.
 struct NodeArgs {

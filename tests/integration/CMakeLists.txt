@@ -191,12 +191,32 @@ if(TARGET datri-eval)
   endif()
   list(APPEND _ls_cases "inproc_scripted smoke.yaml 158 scripted --dds=inproc"
                         "inproc_policy smoke.yaml 159 ${_policy} --dds=inproc")
+  # observation.use_track: the agents observe the estimator's TargetTrack of the step before,
+  # which datri-agent waits for in lockstep. The policy is one update of datri-train with that
+  # layout (untrained weights still answer to every input); the easy world, whose cameras see
+  # the target from the start, so that tracks exist and the block is exercised (an agent that
+  # predicts its track one step too far fails the test). DDS domains 174-175.
+  set(_track_fixture)
+  if(TARGET datri-train)
+    set(_track_policy ${CMAKE_CURRENT_BINARY_DIR}/track_policy/final.policy)
+    add_test(NAME integration_track_policy
+             COMMAND $<TARGET_FILE:datri-train> --config ${PROJECT_SOURCE_DIR}/trainer/configs/noisy.yaml
+                     --set env.observation.use_track=true --envs 8 --steps 64 --threads 1
+                     --torch-threads 1 -q --out ${CMAKE_CURRENT_BINARY_DIR}/track_policy)
+    set_tests_properties(integration_track_policy PROPERTIES LABELS integration TIMEOUT 300
+                         FIXTURES_SETUP track_policy ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+    set(_track_set "--set env.observation.use_track=true --set env.world=easy")
+    list(APPEND _ls_cases "inproc_track smoke.yaml 174 ${_track_policy} --dds=inproc ${_track_set}")
+    if(DATRI_WITH_FASTDDS)
+      list(APPEND _ls_cases "fastdds_track smoke.yaml 175 ${_track_policy} ${_track_set}")
+    endif()
+  endif()
   foreach(_case IN LISTS _ls_cases)
     separate_arguments(_c UNIX_COMMAND "${_case}")
     set(_flags)
     list(LENGTH _c _n)
     if(_n GREATER 4)
-      list(GET _c 4 _flags)
+      list(SUBLIST _c 4 -1 _flags)
     endif()
     list(GET _c 0 _name)
     list(GET _c 1 _file)
@@ -205,6 +225,9 @@ if(TARGET datri-eval)
     add_test(NAME integration_lockstep_${_name}
              COMMAND ${_ls} ${_launch} ${_eval} ${_sc}/${_file} ${_domain} ${_pol} ${_flags})
     set_tests_properties(integration_lockstep_${_name} PROPERTIES LABELS integration TIMEOUT 120)
+    if(_name MATCHES "_track$")
+      set_tests_properties(integration_lockstep_${_name} PROPERTIES FIXTURES_REQUIRED track_policy)
+    endif()
   endforeach()
 endif()
 

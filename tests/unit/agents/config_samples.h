@@ -18,7 +18,7 @@ inline AgentConfig NonDefaultAgent() {
   return c;
 }
 
-inline ObservationConfig NonDefaultObservation() { return {false, 4, 12, 0.25, 8.0, 50.0, true}; }
+inline ObservationConfig NonDefaultObservation() { return {false, 4, 12, 0.25, 8.0, 50.0, true, true}; }
 
 inline RewardConfig NonDefaultReward() {
   RewardConfig r;

@@ -113,6 +113,18 @@ TEST(Inspect, NamesTheFirstReasonInOrder) {
   EXPECT_EQ(Inspect(s, t, kNow), RejectReason::kNonFinite);
   t.header.source_id = runtime::kTrainerNodeId;
   EXPECT_EQ(Inspect(s, t, kNow), RejectReason::kForeignSource) << "the identity comes first";
+  // A TargetTrack (observation.use_track) comes from the estimator's node id.
+  bus::TargetTrack track;
+  track.header.gen_time_ns = kNow;
+  track.header.source_id = runtime::kTargetNodeId;
+  EXPECT_EQ(Inspect(s, track, kNow), RejectReason::kForeignSource);
+  track.header.source_id = static_cast<std::uint32_t>(s.system.estimator_id);
+  EXPECT_EQ(Inspect(s, track, kNow), RejectReason::kNone);
+  track.cov[35] = NAN;
+  EXPECT_EQ(Inspect(s, track, kNow), RejectReason::kNonFinite);
+  track.cov[35] = 1.0;
+  track.header.gen_time_ns = kNow + 3 * kSecond;
+  EXPECT_EQ(Inspect(s, track, kNow), RejectReason::kFutureStamp);
 }
 
 TEST(RejectCounts, TotalAndBreakdownByName) {

@@ -175,6 +175,41 @@ TEST(Observation, PolicyLayoutMismatchNamesTheBlock) {
             std::string::npos);
 }
 
+TEST(Observation, TrackBlockEncodesTheHandComputedValues) {
+  AgentView v = HandView();
+  AgentConfig agent;
+  ObservationConfig oc;
+  RewardConfig rc;
+  std::vector<float> plain(static_cast<std::size_t>(FrameDim(2, oc)));
+  EncodeFrame(v, agent, oc, rc, plain.data());
+  oc.use_track = true;
+  ASSERT_EQ(FrameDim(2, oc), 53);
+  const auto layout = FrameLayout(2, oc);
+  ASSERT_EQ(layout[layout.size() - 2].name, "track");
+  std::vector<float> o(static_cast<std::size_t>(FrameDim(2, oc)));
+  // Without a track: nine zeros between the triangulation and the previous action, the rest as
+  // without the switch.
+  EncodeFrame(v, agent, oc, rc, o.data());
+  const std::size_t at = plain.size() - kActionDim;
+  for (std::size_t k = 0; k < at; ++k) EXPECT_EQ(o[k], plain[k]) << k;
+  for (std::size_t k = 0; k < 9; ++k) EXPECT_EQ(o[at + k], 0.0f) << k;
+  for (std::size_t k = 0; k < kActionDim; ++k) EXPECT_EQ(o[at + 9 + k], plain[at + k]) << k;
+  // A track 50 m east of the ego record at (10, -20, 30), moving (3, -6, 1) m/s, sigma 10 m,
+  // its newest record 0.25 s old.
+  v.track.valid = true;
+  v.track.p_W = {60, -20, 40};
+  v.track.v_W = {3, -6, 1};
+  v.track.sigma_m = 10.0;
+  v.track.age_s = 0.25;
+  EncodeFrame(v, agent, oc, rc, o.data());
+  const float want[9] = {1.0f, 0.5f, 0.0f, 0.1f, 0.5f, -1.0f, 0.5f, 0.5f, 0.5f};
+  for (std::size_t k = 0; k < 9; ++k) EXPECT_NEAR(o[at + k], want[k], 1e-6) << k;
+  // The age is clipped like the AoI.
+  v.track.age_s = 100.0;
+  EncodeFrame(v, agent, oc, rc, o.data());
+  EXPECT_FLOAT_EQ(o[at + 8], static_cast<float>(oc.aoi_clip));
+}
+
 TEST(Observation, FrameStackIsNewestFirstWithSkip) {
   FrameStack s(1, 3, 2);  // frames t, t-2, t-4
   float f = 0;
@@ -202,7 +237,10 @@ TEST(Observation, DocumentedTableMatchesTheLayout) {
   std::vector<std::pair<std::string, int>> documented;
   for (std::sregex_iterator it(text.begin(), text.end(), row), end; it != end; ++it)
     documented.emplace_back((*it)[1], std::stoi((*it)[2]));
-  const auto layout = FrameLayout(2, ObservationConfig{});
+  // The table lists every block, the optional track block included.
+  ObservationConfig with_track;
+  with_track.use_track = true;
+  const auto layout = FrameLayout(2, with_track);
   ASSERT_EQ(documented.size(), layout.size());
   for (std::size_t k = 0; k < layout.size(); ++k) {
     EXPECT_EQ(documented[k].first, layout[k].name);

@@ -109,6 +109,62 @@ TEST(TrackHeld, SaveAndLoadContinueTheTrackBitForBit) {
   EXPECT_EQ(a.track().counts.applied, b.track().counts.applied);
 }
 
+TEST(TrackForView, PredictsByTheConstantVelocityModelByHand) {
+  EnvConfig c = EasyFull();
+  c.estimator.tracker.accel_psd = 2.0;
+  estimator::TrackEstimate t;
+  t.valid = true;
+  t.p_W = {10, 20, 30};
+  t.v_W = {1, -2, 0.5};
+  t.cov = estimator::Matrix6d::Zero();
+  t.cov.diagonal() << 4, 4, 1, 0.25, 0.25, 0.01;
+  t.newest_age_s = 0.1234567891234;  // whole nanoseconds on the wire
+  const int from = 40, to = 43;
+  const double dt = to * c.dt_s - from * c.dt_s;
+  const agents::TrackView v = TrackForView(c, t, from, to);
+  ASSERT_TRUE(v.valid);
+  EXPECT_NEAR((v.p_W - (t.p_W + dt * t.v_W)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(v.v_W, t.v_W);
+  // tr(P_pp + dt^2 P_vv) + 3 q dt^3 / 3 with the diagonal P above.
+  const double trace = (4 + 4 + 1) + dt * dt * (0.25 + 0.25 + 0.01) + 2.0 * dt * dt * dt;
+  EXPECT_NEAR(v.sigma_m, std::sqrt(trace), 1e-12);
+  EXPECT_NEAR(v.age_s, 0.123456789 + dt, 1e-15);
+  // Nothing to observe from an invalid track or one not older than the view.
+  EXPECT_FALSE(TrackForView(c, t, to, to).valid);
+  t.valid = false;
+  EXPECT_FALSE(TrackForView(c, t, from, to).valid);
+}
+
+TEST(TrackForView, TheWorldsAgentsObserveTheTrackOfTheStepBefore) {
+  EnvConfig c = EasyFull();
+  c.observation.use_track = true;
+  World w(c);
+  std::vector<float> rewards(c.num_agents);
+  const std::vector<float> actions = Still(c);
+  w.Reset(8, {});
+  for (int i = 0; i < c.num_agents; ++i) EXPECT_FALSE(w.view(i).track.valid);
+  int observed = 0;
+  for (int k = 1; k <= 80; ++k) {
+    const estimator::TrackEstimate before = w.track().estimate;
+    w.Step(actions.data(), rewards.data());
+    const agents::TrackView want = TrackForView(c, before, k - 1, k);
+    for (int i = 0; i < c.num_agents; ++i) {
+      const agents::TrackView& got = w.view(i).track;
+      ASSERT_EQ(got.valid, want.valid) << "step " << k;
+      EXPECT_EQ(got.p_W, want.p_W);
+      EXPECT_EQ(got.sigma_m, want.sigma_m);
+      EXPECT_EQ(got.age_s, want.age_s);
+      observed += got.valid;
+    }
+  }
+  EXPECT_GT(observed, 100);  // the easy world's cameras see the target: a track soon exists
+  // Off by default: the view carries no track.
+  World off(EasyFull());
+  off.Reset(8, {});
+  for (int k = 0; k < 20; ++k) off.Step(actions.data(), rewards.data());
+  EXPECT_FALSE(off.view(0).track.valid);
+}
+
 TEST(ScoreTrack, NeesIsTheMahalanobisDistanceByHand) {
   estimator::TrackEstimate t;
   t.valid = true;

@@ -23,7 +23,7 @@ FileEvalPolicy::FileEvalPolicy(const std::string& path, const VectorEnv& env)
       agents::ObservationLayout(env.num_agents(), env.config().observation));
   if (!mismatch.empty())
     throw std::runtime_error(path + ": " + mismatch +
-                             " (check observation.monocular_fallback, use_aoi and stack_k)");
+                             " (check observation.monocular_fallback, use_track, use_aoi and stack_k)");
   hidden_.assign(static_cast<std::size_t>(env.num_envs()) * env.num_agents() *
                      std::max(1, policy_->hidden_size()),
                  0.0f);
