@@ -76,7 +76,7 @@ inline double TrackAgeFromWireNs(std::int64_t age_ns) { return static_cast<doubl
 
 // What an agent observes of the estimator's track (observation.use_track): the track `t` as
 // received (its age through the wire's rounding), published at step `track_step`, predicted to
-// `step` by the tracker's constant-velocity model. Invalid when `t` is, or is not older.
+// `step` by the tracker's constant-velocity model; invalid when `t` is invalid or not older.
 // The simulator gives the agents of step k the track of step k - 1; datri-agent, the newest it
 // holds (in lockstep: that of step k - 1, which it waits for).
 agents::TrackView TrackForView(const EnvConfig& c, const estimator::TrackEstimate& t,
