@@ -55,6 +55,15 @@ void OfferRecord(Stream& s, int step, double now, double gen, const Record& reco
   if (step == 0 && s.counters().offered == 0) s.Offer(-kPreRollS, pre_roll, -kPreRollS);
   s.Offer(now, record, gen);
 }
+// As OfferRecord with the pre-roll equal to the record, which `make()` returns and is asked for
+// only when a packet enters the stream (the simulator builds a link's wire form, a quaternion
+// round trip, only on the steps some link transmits).
+template <class Stream, class Make>
+void OfferRecordLazily(Stream& s, int step, double now, double gen, Make&& make) {
+  if (step == 0 && s.counters().offered == 0)
+    s.OfferWith(-kPreRollS, -kPreRollS, [&](auto& out) { out = make(); });
+  s.OfferWith(now, gen, [&](auto& out) { out = make(); });
+}
 
 // What agent `agent`'s camera yields at `step`: its detection of the true target (occlusion from
 // `occlusion`, the recall draw the second variate of DetectionRng) with the camera pose and

@@ -56,6 +56,7 @@ void World::Perceive() {
   const double t = time_s();
   const Eigen::Vector3d p_T = target_.state().p_W;
   std::array<RecordPair, agents::kMaxAgents> ego, link;
+  std::array<bool, agents::kMaxAgents> link_made{};
   for (int i = 0; i < n; ++i) {
     const Perception p =
         PerceiveAgent(c, levels_, agents_[i], p_T, episode_seed_, i, step_, occlusion_[i]);
@@ -63,17 +64,29 @@ void World::Perceive() {
     const agents::AgentRecord noisy =
         NoisyRecord(c, levels_, p.clean, episode_seed_, i, step_, pose_noise_[i]);
     ego[i] = EgoPair(p.clean, noisy);
-    link[i] = LinkPair(p.clean, noisy);
   }
+  // A link's pair (the noisy record's wire form) is made once, on the first link that transmits.
+  auto link_of = [&](int src) -> const RecordPair& {
+    if (!link_made[src]) {
+      link[src] = LinkPair(ego[src].clean, ego[src].noisy);
+      link_made[src] = true;
+    }
+    return link[src];
+  };
 
   // Offer then release on every stream at the step's time.
-  auto feed = [&](RecordStream& s, const RecordPair& r) {
-    OfferRecord(s, step_, t, t, r, r);
-    s.Advance(t);
-  };
   for (int src = 0; src < n; ++src) {
-    for (int dst = 0; dst < n; ++dst) feed(links_[src * n + dst], src == dst ? ego[src] : link[src]);
-    feed(to_estimator_[src], link[src]);
+    auto make_link = [&] { return link_of(src); };
+    for (int dst = 0; dst < n; ++dst) {
+      RecordStream& s = links_[src * n + dst];
+      if (src == dst)
+        OfferRecord(s, step_, t, t, ego[src], ego[src]);
+      else
+        OfferRecordLazily(s, step_, t, t, make_link);
+      s.Advance(t);
+    }
+    OfferRecordLazily(to_estimator_[src], step_, t, t, make_link);
+    to_estimator_[src].Advance(t);
   }
 
   const bool privileged = PrivilegedReward(c);

@@ -137,16 +137,16 @@ class DelayStream {
     if (n_in_flight_ == Capacity) {
       slot = 0;
       for (std::size_t i = 1; i < n_in_flight_; ++i)
-        if (slots_[i].seq < slots_[slot].seq) slot = i;
+        if (meta_[i].seq < meta_[slot].seq) slot = i;
       ++counters_.dropped_overflow;
     } else {
       ++n_in_flight_;
     }
-    Packet& p = slots_[slot];
+    PacketMeta& p = meta_[slot];
     p.gen_time = gen_time;
     p.arrival_time = now + latency;
     p.seq = next_seq_++;
-    fill(p.record);
+    fill(records_[slot]);
     UpdateEarliestArrival();
     return OfferOutcome::kInFlight;
   }
@@ -160,25 +160,29 @@ class DelayStream {
     while (n_in_flight_ > 0) {
       std::size_t best = Capacity;
       for (std::size_t i = 0; i < n_in_flight_; ++i) {
-        if (slots_[i].arrival_time <= now &&
-            (best == Capacity || slots_[i].arrival_time < slots_[best].arrival_time ||
-             (slots_[i].arrival_time == slots_[best].arrival_time &&
-              slots_[i].seq < slots_[best].seq)))
+        if (meta_[i].arrival_time <= now &&
+            (best == Capacity || meta_[i].arrival_time < meta_[best].arrival_time ||
+             (meta_[i].arrival_time == meta_[best].arrival_time &&
+              meta_[i].seq < meta_[best].seq)))
           best = i;
       }
       if (best == Capacity) break;
-      const Packet& p = slots_[best];
+      const PacketMeta& p = meta_[best];
       if (has_data_ && p.gen_time < held_gen_time_) {
         ++counters_.discarded_stale;
       } else {
-        held_ = p.record;
+        held_ = records_[best];
         held_gen_time_ = p.gen_time;
         held_arrival_time_ = p.arrival_time;
         has_data_ = true;
         ++counters_.delivered;
         ++replaced;
       }
-      slots_[best] = slots_[n_in_flight_ - 1];
+      const std::size_t last = n_in_flight_ - 1;
+      if (best != last) {
+        meta_[best] = meta_[last];
+        records_[best] = records_[last];
+      }
       --n_in_flight_;
     }
     UpdateEarliestArrival();
@@ -205,8 +209,10 @@ class DelayStream {
   const ChannelProfile& profile() const { return profile_; }
 
  private:
-  struct Packet {
-    Record record{};
+  // An in-flight packet's schedule; its record sits at the same index of records_. The scans
+  // over the slots (earliest arrival, delivery order, eviction) then read 24 bytes a slot
+  // instead of the cache lines of a whole record.
+  struct PacketMeta {
     double gen_time = 0.0;
     double arrival_time = 0.0;
     std::uint64_t seq = 0;
@@ -214,7 +220,7 @@ class DelayStream {
 
   void UpdateEarliestArrival() {
     double t = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n_in_flight_; ++i) t = std::min(t, slots_[i].arrival_time);
+    for (std::size_t i = 0; i < n_in_flight_; ++i) t = std::min(t, meta_[i].arrival_time);
     earliest_arrival_ = t;
   }
 
@@ -234,7 +240,8 @@ class DelayStream {
   Record held_{};
   ChannelProfile profile_;
   StreamCounters counters_;
-  std::array<Packet, Capacity> slots_{};
+  std::array<PacketMeta, Capacity> meta_{};
+  std::array<Record, Capacity> records_{};
 };
 
 }  // namespace datri::channel

@@ -17,3 +17,10 @@ endif()
 
 # The vectorized environment (no torch).
 add_subdirectory(env)
+
+# ppo_bench: the PPO update's tensor parts (log-probability, the GRU actor over a chunk).
+if(DATRI_WITH_TORCH AND DATRI_BUILD_BENCHMARKS)
+  add_executable(ppo_bench ppo_bench.cc)
+  datri_target_defaults(ppo_bench)
+  target_link_libraries(ppo_bench PRIVATE datri_trainer_core benchmark::benchmark ${TORCH_LIBRARIES})
+endif()

@@ -7,9 +7,19 @@ torch::Tensor ActionLogProb(const torch::Tensor& a, const torch::Tensor& mean,
   const torch::Tensor inv_std = torch::exp(-log_std);
   const torch::Tensor z = (a - mean) * inv_std;
   const torch::Tensor inside = -0.5 * z * z - log_std - 0.5 * kLog2Pi;
-  const torch::Tensor upper = torch::special::log_ndtr((mean - 1.0) * inv_std);
-  const torch::Tensor lower = torch::special::log_ndtr((-1.0 - mean) * inv_std);
-  return torch::where(a >= 1.0, upper, torch::where(a <= -1.0, lower, inside)).sum(-1);
+  // The tail masses only where an action sits at a bound (a tenth of the entries or fewer):
+  // log_ndtr over every entry, twice, was most of the cost of the log-probability. At +1 the
+  // mass is Phi((mean - 1) / std), at -1 Phi((-1 - mean) / std) = Phi((-mean - 1) / std): one
+  // expression with the bound's sign, the same floating-point operations as the dense form.
+  const torch::Tensor flat_a = a.reshape({-1});
+  const torch::Tensor at = torch::nonzero((flat_a >= 1.0) | (flat_a <= -1.0)).squeeze(1);
+  if (at.numel() == 0) return inside.sum(-1);
+  const int64_t dims = a.size(-1);
+  const torch::Tensor sign = flat_a.index_select(0, at).sign();
+  const torch::Tensor m = mean.reshape({-1}).index_select(0, at);
+  const torch::Tensor s = inv_std.index_select(0, at.remainder(dims));
+  const torch::Tensor tail = torch::special::log_ndtr((sign * m - 1.0) * s);
+  return inside.reshape({-1}).scatter(0, at, tail).view_as(inside).sum(-1);
 }
 
 torch::Tensor GaussianEntropy(const torch::Tensor& log_std) {

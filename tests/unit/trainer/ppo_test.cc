@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "agents/core/base/config_error.h"
+#include "agents/core/policy.h"
 #include "tests/unit/trainer/toy_env.h"
 #include "trainer/core/ppo_loss.h"
 #include "trainer/core/trainer.h"
@@ -35,6 +36,75 @@ TEST(Ppo, ClippedSurrogateHandValues) {
   EXPECT_NEAR(z.loss, 1.0 / 6.0, 1e-6);
   EXPECT_EQ(z.clip_fraction, 0.0);
   EXPECT_NEAR(z.approx_kl, 0.0, 1e-7);
+}
+
+// Actions with every kind of component: inside (-1, 1), exactly at +-1 (the clipped atoms) and,
+// as an unclipped value would be, past them; means from -3 to 3 so the tails reach far.
+struct LogProbCase {
+  torch::Tensor a, mean, log_std;
+};
+LogProbCase MixedActions(torch::ScalarType type) {
+  torch::manual_seed(7);
+  const int64_t L = 5, K = 6, D = 7;
+  torch::Tensor a = torch::empty({L, K, D}).uniform_(-1.4, 1.4);
+  a = torch::where(a.abs() > 1.0, a.sign(), a);  // about a third of the entries at an atom
+  a.index_put_({0, 0, 0}, 1.3f);                // past the bounds: counted as at them
+  a.index_put_({0, 0, 1}, -1.2f);
+  return {a.to(type), torch::empty({L, K, D}).uniform_(-3.0, 3.0).to(type),
+          torch::linspace(-2.0, 0.5, D).to(type)};
+}
+
+// The log-probability on tensors is the scalar one of the agents (a separate implementation in
+// double), entry by entry, atoms and tails included.
+TEST(Ppo, ActionLogProbMatchesTheAgentsClippedGaussian) {
+  const LogProbCase c = MixedActions(torch::kFloat32);
+  const torch::Tensor lp = ActionLogProb(c.a, c.mean, c.log_std);
+  ASSERT_EQ(lp.sizes(), (std::vector<int64_t>{5, 6}));
+  const torch::Tensor a = c.a.reshape({-1, 7}).contiguous(), m = c.mean.reshape({-1, 7}).contiguous();
+  const torch::Tensor ls = c.log_std.contiguous();
+  int atoms = 0;
+  for (int64_t r = 0; r < a.size(0); ++r) {
+    const double ref = agents::ClippedGaussianLogProb(a[r].data_ptr<float>(), m[r].data_ptr<float>(),
+                                                      ls.data_ptr<float>(), 7);
+    EXPECT_NEAR(lp.reshape({-1})[r].item<double>(), ref, 1e-4 * (1.0 + std::abs(ref))) << r;
+    atoms += (a[r].abs() >= 1.0).sum().item<int>();
+  }
+  EXPECT_GT(atoms, 40);
+  // No component at a bound: the plain Gaussian density.
+  const torch::Tensor inner = torch::full({2, 7}, 0.25f), mean0 = torch::zeros({2, 7});
+  const torch::Tensor z = (inner - mean0) * torch::exp(-c.log_std);
+  EXPECT_TRUE(torch::allclose(ActionLogProb(inner, mean0, c.log_std),
+                              (-0.5 * z * z - c.log_std - 0.5 * kLog2Pi).sum(-1)));
+}
+
+// Its gradients with respect to the mean and the log-std are those of central finite
+// differences (double precision), at the atoms as inside.
+TEST(Ppo, ActionLogProbGradientsMatchFiniteDifferences) {
+  LogProbCase c = MixedActions(torch::kFloat64);
+  c.mean.requires_grad_(true);
+  c.log_std.requires_grad_(true);
+  const torch::Tensor w = torch::linspace(0.5, 1.5, 30, torch::kFloat64).reshape({5, 6});
+  (ActionLogProb(c.a, c.mean, c.log_std) * w).sum().backward();
+  const auto f = [&](const torch::Tensor& mean, const torch::Tensor& log_std) {
+    torch::NoGradGuard g;
+    return (ActionLogProb(c.a, mean, log_std) * w).sum().item<double>();
+  };
+  const double h = 1e-6;
+  const torch::Tensor mean = c.mean.detach(), log_std = c.log_std.detach();
+  for (int64_t i : {0, 1, 2, 17, 64, 111, 209}) {
+    torch::Tensor up = mean.clone(), down = mean.clone();
+    up.view({-1})[i] += h;
+    down.view({-1})[i] -= h;
+    const double fd = (f(up, log_std) - f(down, log_std)) / (2 * h);
+    EXPECT_NEAR(c.mean.grad().view({-1})[i].item<double>(), fd, 1e-6 * (1 + std::abs(fd))) << i;
+  }
+  for (int64_t d = 0; d < 7; ++d) {
+    torch::Tensor up = log_std.clone(), down = log_std.clone();
+    up[d] += h;
+    down[d] -= h;
+    const double fd = (f(mean, up) - f(mean, down)) / (2 * h);
+    EXPECT_NEAR(c.log_std.grad()[d].item<double>(), fd, 1e-6 * (1 + std::abs(fd))) << d;
+  }
 }
 
 // Masked advantage normalisation over padded sequences, by hand: the valid entries
