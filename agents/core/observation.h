@@ -40,7 +40,9 @@
 
 namespace datri::agents {
 
-inline constexpr int kMaxAgents = 4;
+// Most agents of a team in every runtime (the simulator, datri-agent, datri-estimator,
+// datri-target, the IDL's bounded sequences). Per-agent arrays of this size hold C of them.
+inline constexpr int kMaxAgents = 16;
 
 struct HeldRecord {
   AgentRecord record;

@@ -39,9 +39,6 @@ AgentNode::AgentNode(const runtime::Scenario& scenario, bus::Bus& bus, int id)
       det_pub_(bus.Publisher<bus::Detection>(bus::kTopicDetection)),
       transition_pub_(bus.Publisher<bus::Transition>(bus::kTopicTransition)),
       episode_gate_(scenario) {
-  if (n_ > kMaxAgents)
-    throw datri::ConfigError("env.num_agents", "datri-agent supports at most " +
-                                                   std::to_string(kMaxAgents) + " agents");
   if (id < 0 || id >= n_)
     throw datri::ConfigError("--id", "must be in [0, env.num_agents - 1 = " + std::to_string(n_ - 1) + "]");
   if (emulated_) {

@@ -21,7 +21,7 @@
 
 namespace datri::world {
 
-// Most agents a scenario may name (the channel emulator and the target scale with it).
+// Most agents a scenario may name: every runtime holds that many (agents::kMaxAgents).
 inline constexpr int kMaxScenarioAgents = 16;
 
 // The named worlds (agents/world/worlds/*.yaml, built into the binaries): "paper" (the default,
@@ -36,8 +36,7 @@ struct EnvConfig {
   // field to that world, then the file's other fields apply over it. The struct's defaults are
   // the "paper" world.
   std::string world = "paper";
-  int num_agents = 2;           // C, [2, kMaxScenarioAgents]; VectorEnv and the agent/estimator
-                                // nodes take at most agents::kMaxAgents
+  int num_agents = 2;           // C, [2, kMaxScenarioAgents]
   double dt_s = 1.0 / 30.0;     // step duration [s], (0, 1]
   double episode_s = 20.0;      // episode length before truncation [s], (0, 3600]
   double velocity_noise_mps = 0.2;  // 1 sigma velocity noise of the noisy path [m/s], [0, 10]

@@ -32,6 +32,7 @@ double StaleBoundS(const EnvConfig& c) {
 
 EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
   std::array<estimator::CameraObservation, agents::kMaxAgents> cams;
+  std::array<double, agents::kMaxAgents> aoi;
   EstimatorScore s;
   int k = 0;
   for (int i = 0; i < c.num_agents; ++i) {
@@ -39,6 +40,7 @@ EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
     if (!h.has_data) continue;
     if (h.record.miss_drawn < 0.5) ++s.not_missed;
     if (agents::HasDetection(h.record)) {
+      aoi[k] = h.aoi_s;
       cams[k++] = agents::CameraObservationFromRecord(h.record, c.agent.camera);
       s.max_aoi_s = std::max(s.max_aoi_s, h.aoi_s);
     }
@@ -47,8 +49,25 @@ EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
   const double b = c.estimator.max_record_age_s;
   s.stale = (b > 0.0 || (b < 0.0 && s.max_aoi_s > kMinAutoStaleS)) && s.max_aoi_s > StaleBoundS(c);
   s.detections = k;
-  s.estimate = estimator::Triangulate(std::span<const estimator::CameraObservation>(cams.data(), k),
-                                      c.estimator, estimator::CovarianceModel::kMultiSource);
+  const auto triangulate = [&](int count) {
+    return estimator::Triangulate(std::span<const estimator::CameraObservation>(cams.data(), count),
+                                  c.estimator, estimator::CovarianceModel::kMultiSource);
+  };
+  s.estimate = triangulate(k);
+  if (!s.stale) return s;
+  // In a larger team one late record should not void the others: the fresh ones are
+  // triangulated without the stale ones when two or more remain (with two agents one stale
+  // record leaves a single ray, so the paper's rule, the step is stale, is unchanged).
+  const double bound = StaleBoundS(c);
+  int fresh = 0;
+  for (int j = 0; j < k; ++j)
+    if (!(aoi[j] > bound)) cams[fresh++] = cams[j];
+  if (fresh < 2) return s;
+  const estimator::TriangulationResult without_stale = triangulate(fresh);
+  if (!without_stale.valid) return s;
+  s.estimate = without_stale;
+  s.stale = false;
+  s.stale_dropped = k - fresh;
   return s;
 }
 

@@ -42,7 +42,12 @@ struct StepMetrics {
 struct EstimatorScore {
   estimator::TriangulationResult estimate;
   double max_aoi_s = 0.0;  // the oldest record with a detection among those held (0 if none)
-  bool stale = false;      // max_aoi_s above StaleBoundS
+  // Some record with a detection is above StaleBoundS and the records below it do not
+  // triangulate without it: the estimate (of all records) does not stand.
+  bool stale = false;
+  // Records with a detection left out of the estimate as stale (only when at least two fresh
+  // ones triangulate without them, so never with two agents).
+  int stale_dropped = 0;
   // The estimate stands: a valid triangulation of records none of which is stale.
   bool Usable() const { return estimate.valid && !stale; }
   int detections = 0;  // held records with a valid detection (rays)

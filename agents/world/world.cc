@@ -17,6 +17,8 @@ World::World(const EnvConfig& config)
   for (int src = 0; src < n; ++src)
     for (int dst = 0; dst < n; ++dst)
       links_.emplace_back(src == dst ? config.channel.ego : config.channel.inter_agent, 0);
+  view_.resize(static_cast<std::size_t>(n));
+  clean_view_.resize(static_cast<std::size_t>(n));
   to_estimator_.reserve(static_cast<std::size_t>(n));
   for (int src = 0; src < n; ++src) to_estimator_.emplace_back(config.channel.inter_agent, 0);
 }
@@ -177,8 +179,8 @@ void World::Save(StateWriter& out) const {
   out.Put(target_);
   out.PutVector(links_);
   out.PutVector(to_estimator_);
-  out.Put(view_);
-  out.Put(clean_view_);
+  out.PutVector(view_);
+  out.PutVector(clean_view_);
   out.Put(estimator_held_);
   out.Put(score_);
   out.Put(track_);
@@ -192,7 +194,7 @@ bool World::Load(StateReader& in) {
   return in.Get(episode_seed_) && in.Get(levels_) && in.Get(step_) && in.Get(agents_) &&
          in.Get(dynamics_) && in.Get(prev_action_) && in.Get(detection_) && in.Get(lost_s_) &&
          in.Get(target_) && in.GetVector(links_) && in.GetVector(to_estimator_) &&
-         in.Get(view_) && in.Get(clean_view_) && in.Get(estimator_held_) && in.Get(score_) && in.Get(track_) &&
+         in.GetVector(view_) && in.GetVector(clean_view_) && in.Get(estimator_held_) && in.Get(score_) && in.Get(track_) &&
          in.Get(accumulator_) && in.Get(last_episode_) && in.Get(last_step_) &&
          in.Get(episode_return_);
 }

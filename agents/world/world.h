@@ -37,9 +37,12 @@
 
 namespace datri::world {
 
+static_assert(agents::kMaxAgents == kMaxScenarioAgents, "every runtime holds a scenario's team");
+static_assert(estimator::kMaxCameras >= agents::kMaxAgents, "the estimator triangulates a whole team");
+
 class World {
  public:
-  // `config` must be valid (Validate) and outlive the world; num_agents <= agents::kMaxAgents.
+  // `config` must be valid (Validate) and outlive the world.
   explicit World(const EnvConfig& config);
 
   // Starts an episode: spawn from SpawnRng(episode_seed), streams from StreamSeed, the pre-roll
@@ -105,8 +108,9 @@ class World {
 
   std::vector<RecordStream> links_;         // links_[src * C + dst]; src == dst is the ego stream
   std::vector<RecordStream> to_estimator_;  // agent -> estimator
-  std::array<agents::AgentView, agents::kMaxAgents> view_{};
-  std::array<agents::AgentView, agents::kMaxAgents> clean_view_{};
+  // C views each (an AgentView has room for a full team's records, so only C are kept).
+  std::vector<agents::AgentView> view_;
+  std::vector<agents::AgentView> clean_view_;
   std::array<agents::HeldRecord, agents::kMaxAgents> estimator_held_{};
   EstimatorScore score_;
   TrackState track_;

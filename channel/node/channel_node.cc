@@ -325,8 +325,12 @@ int ChannelNode::Run() {
       break;
     }
     TakeInputs();
+    const auto step_before = next_step_;
     if (sc_.system.lockstep) StepLockstep();
     else Release();
+    // A slow lockstep episode (a large team on few cores) is activity too, not only its start.
+    if (next_step_ != step_before)
+      idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
     if (end_after_step_ && in_episode_ && next_step_ > *end_after_step_) {
       end_after_step_.reset();
       done = FinishEpisode(episode_.episode_id);

@@ -94,7 +94,6 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
     overrides.push_back("system.dds_override={}");
     sc = runtime::LoadScenario(o.scenario, overrides);
   }
-  runtime::CheckSystemAgents(sc);  // before any process starts, not in each of them
   if (o.print_config) {
     std::printf("%s", ToYamlText(sc).c_str());
     return 0;

@@ -8,8 +8,9 @@
 
 namespace datri::estimator {
 
-// The most cameras one triangulation takes (fixed so that the hot path never allocates).
-inline constexpr int kMaxCameras = 8;
+// The most cameras one triangulation takes (fixed so that the hot path never allocates): a
+// whole team of agents::kMaxAgents.
+inline constexpr int kMaxCameras = 16;
 
 struct CameraObservation {
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();      // m, camera centre in world

@@ -33,9 +33,6 @@ EstimatorNode::EstimatorNode(const runtime::Scenario& scenario, bus::Bus& bus)
       track_pub_(bus.Publisher<bus::TargetTrack>(bus::kTopicTargetTrack)),
       track_(scenario.env),
       episode_gate_(scenario) {
-  if (n_ > agents::kMaxAgents)
-    throw ConfigError("env.num_agents", "datri-estimator supports at most " +
-                                            std::to_string(agents::kMaxAgents) + " agents");
   if (sc_.system.lockstep) step_done_sub_.emplace(bus.Subscriber<bus::StepDone>(bus::kTopicStepDone));
   if (sc_.system.network == runtime::Network::kEmulated) {
     link_state_sub_.emplace(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState));
@@ -438,7 +435,11 @@ int EstimatorNode::Run() {
     }
     if (in_episode_) {
       TakeInputs();
+      const auto step_before = next_step_;
       ScoreReady(false, episode_.steps);
+      // A slow lockstep episode (a large team on few cores) is activity too, not only its start.
+      if (next_step_ != step_before)
+        idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
     }
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }

@@ -108,14 +108,6 @@ Scenario LoadScenario(const std::string& file, const std::vector<std::string>& o
   return ScenarioFromYaml(root, file);
 }
 
-void CheckSystemAgents(const Scenario& s) {
-  if (s.env.num_agents > agents::kMaxAgents)
-    throw ConfigError("env.num_agents",
-                      "value " + std::to_string(s.env.num_agents) + " above " +
-                          std::to_string(agents::kMaxAgents) +
-                          ", the most agents datri-agent, datri-estimator and datri-target hold");
-}
-
 std::uint64_t EpisodeSeed(std::uint64_t base, std::uint64_t e) {
   return world::EpisodeSeed(world::WorldSeed(base, 0), e);
 }

@@ -192,10 +192,6 @@ void Validate(const SystemConfig& s, std::string_view path = "system");
 // ConfigError naming the field, or the file when it has neither an `env:` nor a `system:`
 // section (an empty or comments-only file is no scenario, not the default one).
 Scenario LoadScenario(const std::string& file, const std::vector<std::string>& overrides = {});
-// Throws ConfigError at env.num_agents unless a whole system can run the scenario: datri-agent,
-// datri-estimator and datri-target hold every agent in arrays of agents::kMaxAgents. Only
-// datri-channel and datri-channel-load scale to world::kMaxScenarioAgents (bench16.yaml).
-void CheckSystemAgents(const Scenario& s);
 Scenario ScenarioFromYaml(YAML::Node root, const std::string& file);
 
 // Seed of episode `e` of a run with system.seed `base`: the e-th episode of world 0 of

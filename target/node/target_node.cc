@@ -24,7 +24,6 @@ TargetNode::TargetNode(const runtime::Scenario& scenario, bus::Bus& bus)
       agent_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
       det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
       stats_sub_(bus.Subscriber<bus::ChannelStats>(bus::kTopicChannelStats)) {
-  runtime::CheckSystemAgents(sc_);  // Poll holds the agents in arrays of agents::kMaxAgents
   if (sc_.system.lockstep) {
     estimate_sub_.emplace(bus.Subscriber<bus::TargetEstimate>(bus::kTopicTargetEstimate));
     observer_sub_.emplace(bus.Subscriber<bus::ObserverReady>(bus::kTopicObserverReady));

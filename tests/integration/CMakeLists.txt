@@ -171,7 +171,7 @@ endif()
 
 # Lockstep equality (datri-launch --lockstep --trace == datri-eval --trace, byte for byte), for
 # the scripted baseline and the shipped policy, over Fast DDS, Cyclone DDS, both mixed and the
-# in-process bus (every node a thread of datri-launch). DDS domains 152-159.
+# in-process bus (every node a thread of datri-launch). DDS domains 152-159 (and 174-177 below).
 if(TARGET datri-eval)
   set(_ls ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_test.sh)
   set(_eval $<TARGET_FILE:datri-eval>)
@@ -191,6 +191,12 @@ if(TARGET datri-eval)
   endif()
   list(APPEND _ls_cases "inproc_scripted smoke.yaml 158 scripted --dds=inproc"
                         "inproc_policy smoke.yaml 159 ${_policy} --dds=inproc")
+  # Larger teams: four agents in process, eight real datri-agent processes over Fast DDS (every
+  # agent's record crosses the channel to seven teammates and the estimator). DDS domains 176-177.
+  list(APPEND _ls_cases "inproc_team4 smoke.yaml 176 scripted --dds=inproc --set env.num_agents=4")
+  if(DATRI_WITH_FASTDDS)
+    list(APPEND _ls_cases "fastdds_team8 smoke.yaml 177 scripted --set env.num_agents=8")
+  endif()
   # observation.use_track: the agents observe the estimator's TargetTrack of the step before,
   # which datri-agent waits for in lockstep. The policy is one update of datri-train with that
   # layout (untrained weights still answer to every input); the easy world, whose cameras see

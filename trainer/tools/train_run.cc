@@ -11,13 +11,6 @@ namespace datri::trainer {
 
 void Validate(const RunConfig& c, std::string_view path) { ValidateFields(c, path); }
 
-void CheckTrainable(std::string_view field, const world::EnvConfig& env) {
-  if (env.num_agents > agents::kMaxAgents)
-    throw ConfigError(JoinPath(field, "num_agents"),
-                      "must be <= " + std::to_string(agents::kMaxAgents) +
-                          " for training (vectorized environment)");
-}
-
 TrainFile LoadTrainFile(const YAML::Node& root) {
   if (root && !root.IsNull() && !root.IsMap())
     throw ConfigError("(root)", "expected a mapping with env, trainer, run");

@@ -48,12 +48,9 @@ void VisitFields(C& c, V& v) {
   v("checkpoint_every", c.checkpoint_every, Range(0, 1'000'000));
 }
 
-// The vectorized environment holds at most agents::kMaxAgents agents.
-void CheckTrainable(std::string_view field, const world::EnvConfig& env);
-
 template <ConfigOf<TrainFile> C, class V>
 void VisitFields(C& t, V& v) {
-  v("env", t.env, CheckTrainable);
+  v("env", t.env);
   v("trainer", t.trainer);
   v("run", t.run);
 }

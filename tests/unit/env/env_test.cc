@@ -304,7 +304,7 @@ TEST(VectorEnv, LosingTheTargetBeyondTheTimeoutIsTerminal) {
 
 TEST(VectorEnv, RejectsInvalidConfigurationNamingTheField) {
   world::EnvConfig cfg;
-  cfg.num_agents = 5;
+  cfg.num_agents = 17;
   try {
     VectorEnv env(cfg, 1, 1);
     FAIL();
@@ -354,10 +354,10 @@ TEST(VectorEnv, RejectsInvalidConfigurationNamingTheField) {
   }
 }
 
-// Layout and finiteness with three and four agents; how well they localise is checked below
-// (ScriptedBaseline.ThreeAndFourAgentsLocaliseAStationaryTarget).
-TEST(VectorEnv, ThreeAndFourAgentsWork) {
-  for (int c : {3, 4}) {
+// Layout and finiteness with teams of three to sixteen agents; how well they localise is
+// checked below (ScriptedBaseline.TeamsOf3To16AgentsLocaliseAStationaryTarget).
+TEST(VectorEnv, TeamsOf3To16AgentsWork) {
+  for (int c : {3, 4, 8, 16}) {
     world::EnvConfig cfg = FullDifficulty();
     cfg.num_agents = c;
     VectorEnv env(cfg, 2, 2);
@@ -543,15 +543,15 @@ TEST(ScriptedBaseline, LocalisesAStationaryTargetAtFullNoise) {
                                                << " m^2, mean trace " << r.trace / r.valid_steps << " m^2";
 }
 
-// The same with three and four agents: the ceiling is the hand value P(>= 2 of C detectors keep
+// The same with teams of 3, 4, 8 and 16: the ceiling is the hand value P(>= 2 of C detectors keep
 // the frame) with keep probability 0.95 (a bug in how the estimator counts or picks its views
 // moves it), the baseline reaches it, and the multi-view covariance is still honest (a
 // covariance summed over the wrong views or for two views only fails the ratio).
-TEST(ScriptedBaseline, ThreeAndFourAgentsLocaliseAStationaryTarget) {
+TEST(ScriptedBaseline, TeamsOf3To16AgentsLocaliseAStationaryTarget) {
   const double p = 0.95, q = 1.0 - p;
-  for (int c : {3, 4}) {
-    const double hand = c == 3 ? p * p * p + 3 * p * p * q
-                               : p * p * p * p + 4 * p * p * p * q + 6 * p * p * q * q;
+  for (int c : {3, 4, 8, 16}) {
+    // At least two of c cameras not missed: 1 - q^c - c p q^(c-1) (c = 3: p^3 + 3 p^2 q).
+    const double hand = 1.0 - std::pow(q, c) - c * p * std::pow(q, c - 1);
     const StationaryRun r = BaselineOnAStationaryTarget(c, 16);
     EXPECT_EQ(r.episodes, 16) << c << " agents";
     EXPECT_NEAR(r.ceiling_pct, 100.0 * hand, 1.0) << c << " agents";

@@ -264,15 +264,11 @@ TEST_F(ScenarioFileTest, AFileWithoutEnvOrSystemIsRefusedByName) {
             "<no error>");
 }
 
-// env.num_agents admits world::kMaxScenarioAgents (the channel's load test, bench16.yaml), but
-// datri-agent, datri-estimator and datri-target hold agents::kMaxAgents = 4.
-TEST_F(ScenarioFileTest, AWholeSystemIsLimitedToTheAgentsItsNodesHold) {
-  const runtime::Scenario four = runtime::LoadScenario(Write("a.yaml", "env: {num_agents: 4}\n"));
-  EXPECT_EQ(ErrorText([&] { runtime::CheckSystemAgents(four); }), "<no error>");
-  const runtime::Scenario five = runtime::LoadScenario(Write("b.yaml", "env: {num_agents: 5}\n"));
-  EXPECT_EQ(ErrorText([&] { runtime::CheckSystemAgents(five); }),
-            "env.num_agents: value 5 above 4, the most agents datri-agent, datri-estimator and "
-            "datri-target hold");
+// A team of up to 16 agents is a scenario every runtime holds; 17 is refused at load, by name.
+TEST_F(ScenarioFileTest, TeamsOfUpTo16AgentsLoadAndMoreAreRefusedByName) {
+  EXPECT_EQ(runtime::LoadScenario(Write("a.yaml", "env: {num_agents: 16}\n")).env.num_agents, 16);
+  EXPECT_EQ(ErrorText([&] { runtime::LoadScenario(Write("b.yaml", "env: {num_agents: 17}\n")); }),
+            "env.num_agents: value 17 outside valid range [2, 16]");
 }
 
 }  // namespace

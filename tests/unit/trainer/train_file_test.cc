@@ -42,7 +42,7 @@ TEST(TrainFile, ErrorsNameTheField) {
   EXPECT_EQ(FieldOf("trainer: {actor_lr: fast}"), "trainer.actor_lr");
   EXPECT_EQ(FieldOf("env: {observation: {stack_k: 9}}"), "env.observation.stack_k");
   EXPECT_EQ(FieldOf("env: {observation: {stack_kk: 2}}"), "env.observation.stack_kk");
-  EXPECT_EQ(FieldOf("env: {num_agents: 7}"), "env.num_agents");
+  EXPECT_EQ(FieldOf("env: {num_agents: 17}"), "env.num_agents");
   EXPECT_EQ(FieldOf("env: {estimator: {covariance_model: angular}}"),
             "env.estimator.covariance_model");
   EXPECT_EQ(FieldOf("env: {reward: {path: clean}}"), "env.reward.path");
@@ -60,9 +60,8 @@ TEST(TrainFile, ErrorsNameTheField) {
             "trainr: unknown field (did you mean 'trainer'?)");
   EXPECT_EQ(testing::ErrorText([] { LoadTrainFile(YAML::Load("env: {}\nrun: {}\nenv: {}\n")); }),
             "env: key given twice in one mapping (lines 1 and 3)");
-  EXPECT_EQ(testing::ErrorText([] { LoadTrainFile(YAML::Load("env: {num_agents: 7}")); }),
-            "env.num_agents: must be <= " + std::to_string(agents::kMaxAgents) +
-                " for training (vectorized environment)");
+  EXPECT_EQ(testing::ErrorText([] { LoadTrainFile(YAML::Load("env: {num_agents: 17}")); }),
+            "env.num_agents: value 17 outside valid range [2, 16]");
 }
 
 // The resolved run file datri-train writes as train.yaml reads back to the same run.

@@ -13,7 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "agents/core/record.h"
 #include "agents/world/world.h"
+#include "estimator/core/triangulation.h"
 
 namespace datri::world {
 namespace {
@@ -235,6 +237,51 @@ TEST(ScoreHeld, ARecordOlderThanTheBoundMakesTheEstimateStale) {
 
   c.estimator.max_record_age_s = 0.0;  // the bound off: the paper's rule
   EXPECT_FALSE(ScoreHeld(c, held.data()).stale);
+}
+
+// In a team of three one stale record is left out and the two fresh ones triangulate as they
+// would alone (estimator::Triangulate of their observations); two stale leave one ray: stale.
+TEST(ScoreHeld, InALargerTeamAStaleRecordIsLeftOutNotTheStep) {
+  EnvConfig c = EasyFull();
+  c.num_agents = 3;
+  World w(c);
+  std::vector<float> rewards(c.num_agents);
+  const std::vector<float> actions = Still(c);
+  w.Reset(11, {});
+  std::array<agents::HeldRecord, agents::kMaxAgents> held{};
+  const auto all_detect = [&] {
+    for (int i = 0; i < 3; ++i)
+      if (!w.estimator_held(i).has_data || w.estimator_held(i).record.det_valid < 0.5) return false;
+    return true;
+  };
+  for (int k = 0; k < 200 && !(w.estimator_score().Usable() && all_detect()); ++k)
+    w.Step(actions.data(), rewards.data());
+  ASSERT_TRUE(w.estimator_score().Usable() && all_detect());
+  for (int i = 0; i < 3; ++i) held[i] = w.estimator_held(i);
+  const EstimatorScore all = ScoreHeld(c, held.data());
+  EXPECT_EQ(all.stale_dropped, 0);
+
+  held[0].aoi_s = StaleBoundS(c) + 0.01;
+  const EstimatorScore one = ScoreHeld(c, held.data());
+  std::array<estimator::CameraObservation, 2> fresh = {
+      agents::CameraObservationFromRecord(held[1].record, c.agent.camera),
+      agents::CameraObservationFromRecord(held[2].record, c.agent.camera)};
+  const estimator::TriangulationResult alone =
+      estimator::Triangulate(fresh, c.estimator, estimator::CovarianceModel::kMultiSource);
+  ASSERT_TRUE(alone.valid);
+  EXPECT_TRUE(one.Usable());
+  EXPECT_FALSE(one.stale);
+  EXPECT_EQ(one.stale_dropped, 1);
+  EXPECT_EQ(one.detections, 3);
+  EXPECT_EQ(one.max_aoi_s, held[0].aoi_s);
+  EXPECT_EQ(one.estimate.p_WT, alone.p_WT);
+  EXPECT_NE(one.estimate.p_WT, all.estimate.p_WT);
+
+  held[1].aoi_s = StaleBoundS(c) + 0.02;
+  const EstimatorScore two = ScoreHeld(c, held.data());
+  EXPECT_TRUE(two.stale);
+  EXPECT_FALSE(two.Usable());
+  EXPECT_EQ(two.estimate.p_WT, all.estimate.p_WT) << "the estimate of all records, not standing";
 }
 
 TEST(StaleBound, FromTheLinkOrAsGiven) {

@@ -28,9 +28,6 @@ struct VectorEnv::Slot {
 VectorEnv::VectorEnv(const world::EnvConfig& config, int num_envs, int threads)
     : config_(config), num_envs_(num_envs), pool_(threads) {
   Validate(config_);
-  if (config_.num_agents > agents::kMaxAgents)
-    throw ConfigError("num_agents", "must be <= " + std::to_string(agents::kMaxAgents) +
-                                        " for the vectorized environment");
   if (num_envs < 1) throw ConfigError("num_envs", "must be >= 1");
   frame_dim_ = agents::FrameDim(config_.num_agents, config_.observation);
   obs_dim_ = agents::ObservationDim(config_.num_agents, config_.observation);
