@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "agents/core/base/assert.h"
+#include "agents/core/base/inline_vector.h"
 
 namespace datri::agents {
 
@@ -73,17 +74,16 @@ bool BestTargetEstimate(const AgentView& view, const AgentConfig& agent, Eigen::
 void TriangulateView(AgentView& view, const CameraConfig& camera,
                      const estimator::EstimatorConfig& estimator,
                      estimator::CovarianceModel model) {
-  std::array<estimator::CameraObservation, kMaxAgents> cams;
-  int n = 0;
+  InlineVector<estimator::CameraObservation, kMaxAgents> cams;
   if (view.ego.has_data && HasDetection(view.ego.record))
-    cams[n++] = CameraObservationFromRecord(view.ego.record, camera);
+    cams.push_back(CameraObservationFromRecord(view.ego.record, camera));
   for (int m = 0; m < view.num_agents - 1; ++m) {
     const HeldRecord& h = view.mates[m];
-    if (h.has_data && HasDetection(h.record)) cams[n++] = CameraObservationFromRecord(h.record, camera);
+    if (h.has_data && HasDetection(h.record)) cams.push_back(CameraObservationFromRecord(h.record, camera));
   }
-  view.tri_rays = n;
-  view.tri = estimator::Triangulate(std::span<const estimator::CameraObservation>(cams.data(), n),
-                                    estimator, model);
+  view.tri_rays = static_cast<int>(cams.size());
+  view.tri = estimator::Triangulate(
+      std::span<const estimator::CameraObservation>(cams.data(), cams.size()), estimator, model);
 }
 
 std::vector<ObsBlock> FrameLayout(int num_agents, const ObservationConfig& config) {

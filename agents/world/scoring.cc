@@ -4,6 +4,7 @@
 #include <limits>
 #include <span>
 
+#include "agents/core/base/inline_vector.h"
 #include "agents/core/record.h"
 #include "channel/core/models.h"
 
@@ -31,7 +32,7 @@ double StaleBoundS(const EnvConfig& c) {
 }
 
 EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
-  std::array<estimator::CameraObservation, agents::kMaxAgents> cams;
+  InlineVector<estimator::CameraObservation, agents::kMaxAgents> cams;
   std::array<double, agents::kMaxAgents> aoi;
   EstimatorScore s;
   int k = 0;
@@ -40,8 +41,8 @@ EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
     if (!h.has_data) continue;
     if (h.record.miss_drawn < 0.5) ++s.not_missed;
     if (agents::HasDetection(h.record)) {
-      aoi[k] = h.aoi_s;
-      cams[k++] = agents::CameraObservationFromRecord(h.record, c.agent.camera);
+      aoi[k++] = h.aoi_s;
+      cams.push_back(agents::CameraObservationFromRecord(h.record, c.agent.camera));
       s.max_aoi_s = std::max(s.max_aoi_s, h.aoi_s);
     }
   }
@@ -63,6 +64,7 @@ EstimatorScore ScoreHeld(const EnvConfig& c, const agents::HeldRecord* held) {
   for (int j = 0; j < k; ++j)
     if (!(aoi[j] > bound)) cams[fresh++] = cams[j];
   if (fresh < 2) return s;
+  cams.truncate(static_cast<std::size_t>(fresh));
   const estimator::TriangulationResult without_stale = triangulate(fresh);
   if (!without_stale.valid) return s;
   s.estimate = without_stale;

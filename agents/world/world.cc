@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "agents/core/base/assert.h"
+#include "agents/core/base/inline_vector.h"
 #include "agents/world/seeds.h"
 #include "agents/world/spawn.h"
 
@@ -57,7 +58,7 @@ void World::Perceive() {
   const int n = c.num_agents;
   const double t = time_s();
   const Eigen::Vector3d p_T = target_.state().p_W;
-  std::array<RecordPair, agents::kMaxAgents> ego, link;
+  InlineVector<RecordPair, agents::kMaxAgents> ego, link(static_cast<std::size_t>(n));
   std::array<bool, agents::kMaxAgents> link_made{};
   for (int i = 0; i < n; ++i) {
     const Perception p =
@@ -65,7 +66,7 @@ void World::Perceive() {
     detection_[i] = p.detection;
     const agents::AgentRecord noisy =
         NoisyRecord(c, levels_, p.clean, episode_seed_, i, step_, pose_noise_[i]);
-    ego[i] = EgoPair(p.clean, noisy);
+    ego.push_back(EgoPair(p.clean, noisy));
   }
   // A link's pair (the noisy record's wire form) is made once, on the first link that transmits.
   auto link_of = [&](int src) -> const RecordPair& {
@@ -92,7 +93,8 @@ void World::Perceive() {
   }
 
   const bool privileged = PrivilegedReward(c);
-  std::array<agents::HeldRecord, agents::kMaxAgents> noisy_in, clean_in;
+  InlineVector<agents::HeldRecord, agents::kMaxAgents> noisy_in(static_cast<std::size_t>(n)),
+      clean_in(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     for (int src = 0; src < n; ++src) {
       const RecordStream& s = links_[src * n + i];
