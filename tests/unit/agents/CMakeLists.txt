@@ -32,3 +32,9 @@ add_executable(agents_base_rng_test rng_test.cc)
 datri_target_defaults(agents_base_rng_test)
 target_link_libraries(agents_base_rng_test PRIVATE datri_base GTest::gtest_main)
 gtest_discover_tests(agents_base_rng_test PROPERTIES LABELS unit)
+
+# InlineVector constructs and destroys exactly what it holds.
+add_executable(agents_base_inline_vector_test inline_vector_test.cc)
+datri_target_defaults(agents_base_inline_vector_test)
+target_link_libraries(agents_base_inline_vector_test PRIVATE datri_base GTest::gtest_main)
+gtest_discover_tests(agents_base_inline_vector_test PROPERTIES LABELS unit)
