@@ -10,9 +10,13 @@ Intrinsics IntrinsicsAtZoom(const CameraConfig& c, double zoom) {
 }
 
 CameraPose CameraPoseFromState(const AgentState& s) {
+  return CameraPoseFromState(s, YawFromQuat(s.q_WB));
+}
+
+CameraPose CameraPoseFromState(const AgentState& s, double yaw) {
   CameraPose pose;
   pose.p_WC = s.p_W;
-  pose.R_WC = RWCFromYawPanTilt(YawFromQuat(s.q_WB), s.pan, s.tilt);
+  pose.R_WC = RWCFromYawPanTilt(yaw, s.pan, s.tilt);
   return pose;
 }
 

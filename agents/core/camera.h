@@ -37,6 +37,8 @@ struct CameraPose {
 // The optical centre sits at the body origin (the gimbal offset, a few cm, is neglected), and
 // R_WC = R_WB(yaw) Rz(pan) Ry(-tilt) R_BC0 with the yaw taken from q_WB.
 CameraPose CameraPoseFromState(const AgentState& state);
+// The same with the yaw of q_WB given (YawFromQuat(state.q_WB)), for callers that need it twice.
+CameraPose CameraPoseFromState(const AgentState& state, double yaw);
 
 struct Projection {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // [px]; (0, 0) when !in_front

@@ -9,12 +9,16 @@
 namespace datri::agents {
 
 AgentRecord MakeRecord(const AgentState& state, const Detection& detection) {
+  return MakeRecord(state, detection, YawFromQuat(state.q_WB));
+}
+
+AgentRecord MakeRecord(const AgentState& state, const Detection& detection, double yaw) {
   AgentRecord r;
   for (int k = 0; k < 3; ++k) {
     r.p_W[k] = state.p_W[k];
     r.v_W[k] = state.v_W[k];
   }
-  r.yaw = YawFromQuat(state.q_WB);
+  r.yaw = yaw;
   r.yaw_rate = state.omega_B.z();
   r.pan = state.pan;
   r.tilt = state.tilt;

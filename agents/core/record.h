@@ -37,6 +37,8 @@ static_assert(sizeof(AgentRecord) == 16 * sizeof(double));
 
 // Record of the true state and the true (noise-free) projection of a valid detection.
 AgentRecord MakeRecord(const AgentState& state, const Detection& detection);
+// The same with the yaw of q_WB given (YawFromQuat(state.q_WB)).
+AgentRecord MakeRecord(const AgentState& state, const Detection& detection, double yaw);
 
 // The perception noise of the noisy path, 1 sigma per source at s_noise = 1, source by source
 // the estimator's multi-source budget (estimator::NoiseSigmas, eqs. 10-14), so that the

@@ -20,10 +20,24 @@ namespace datri::world {
 
 int GlobalStateDim(int num_agents);
 
+// The 15 values of one agent's block (the first C blocks of the layout), the same whichever
+// agent's critic reads them.
+inline constexpr int kTrueAgentDim = 15;
+void EncodeTrueAgent(const EnvConfig& config, const agents::AgentState& agent,
+                     const agents::Detection& detection, float* out);
+
 // agents[0..C) and detections[0..C) are the true states and current detections of all agents.
 // Writes GlobalStateDim(C) floats. Allocation-free.
 void EncodeGlobalState(const EnvConfig& config, int self, const agents::AgentState* agents,
                        const agents::Detection* detections, const target::TargetState& target,
                        const agents::AgentView& view, double elapsed_fraction, float* out);
+
+// The same with the C agent blocks made before (EncodeTrueAgent of agent a at
+// blocks + a * kTrueAgentDim): a world writing every agent's state makes each block once, not C
+// times.
+void EncodeGlobalStateFromBlocks(const EnvConfig& config, int self, const float* blocks,
+                                 const agents::AgentState* agents,
+                                 const target::TargetState& target, const agents::AgentView& view,
+                                 double elapsed_fraction, float* out);
 
 }  // namespace datri::world

@@ -10,7 +10,8 @@ Perception PerceiveAgent(const EnvConfig& c, const CurriculumLevels& levels,
                          std::uint64_t episode_seed, int agent, int step,
                          OcclusionProcess& occlusion) {
   Perception p;
-  p.pose = agents::CameraPoseFromState(state);
+  const double yaw = agents::YawFromQuat(state.q_WB);
+  p.pose = agents::CameraPoseFromState(state, yaw);
   p.intrinsics = agents::IntrinsicsAtZoom(c.agent.camera, state.zoom);
   const double scale = Level(levels, CurriculumDim::kDetectionDropout);
   Rng rng = DetectionRng(episode_seed, agent, step);
@@ -20,7 +21,7 @@ Perception PerceiveAgent(const EnvConfig& c, const CurriculumLevels& levels,
   draws.occluded = occlusion.At(c.agent.detection, c.dt_s, scale, episode_seed, agent, step);
   p.detection = agents::Detect(p.pose, p.intrinsics, p_WT, c.agent.camera, c.agent.detection,
                                draws, scale);
-  p.clean = agents::MakeRecord(state, p.detection);
+  p.clean = agents::MakeRecord(state, p.detection, yaw);
   return p;
 }
 

@@ -118,7 +118,9 @@ void World::Perceive() {
 void World::Step(const float* actions, float* rewards) {
   const EnvConfig& c = *config_;
   const int n = c.num_agents;
-  std::array<agents::Action, agents::kMaxAgents> act{};
+  // Sized by the team: a full team's arrays would be written every step.
+  InlineVector<agents::Action, agents::kMaxAgents> act(static_cast<std::size_t>(n)),
+      before(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     for (std::size_t k = 0; k < agents::kActionDim; ++k) act[i][k] = actions[i * agents::kActionDim + k];
     agents::SanitizeAction(act[i]);  // non-finite components become 0
@@ -127,8 +129,10 @@ void World::Step(const float* actions, float* rewards) {
   target_.Step(c.dt_s);
   ++step_;
   // The view of step k carries the action just taken (a_{k-1}) as its previous action.
-  const std::array<agents::Action, agents::kMaxAgents> before = prev_action_;
-  prev_action_ = act;
+  for (int i = 0; i < n; ++i) {
+    before[i] = prev_action_[i];
+    prev_action_[i] = act[i];
+  }
   Perceive();
 
   std::array<Eigen::Vector3d, agents::kMaxAgents> p;
@@ -158,8 +162,11 @@ void World::Step(const float* actions, float* rewards) {
   m.mean_target_distance_m = dist_sum / n;
   m.end = o.end();
   // The estimator scores from step 1 on (datri-estimator too), so the track starts there.
-  TrackHeld(c, estimator_held_.data(), time_s(), score_, track_);
-  const TrackScore ts = ScoreTrack(track_.estimate, p_T);
+  TrackScore ts;
+  if (tracking()) {
+    TrackHeld(c, estimator_held_.data(), time_s(), score_, track_);
+    ts = ScoreTrack(track_.estimate, p_T);
+  }
   m.track_valid = ts.valid;
   m.track_error_m = ts.error_m;
   m.track_nees = ts.nees;

@@ -75,6 +75,13 @@ class World {
   const estimator::EpisodeMetrics& last_episode() const { return last_episode_; }
   double episode_return() const { return episode_return_; }
 
+  // The estimator's target track (track(), the step's and the episode's track metrics) is kept
+  // while tracking is on (the default) and whenever the observation carries it
+  // (observation.use_track). Off, the track stays invalid and the track metrics empty, and no
+  // other output changes: a trainer, which reads none of them, turns it off.
+  void SetTracking(bool on) { tracking_ = on; }
+  bool tracking() const { return tracking_ || config_->observation.use_track; }
+
   // The full state (bodies, target, streams with their generators, accumulators), so that a
   // resumed run continues bit-identically; Load returns false on a snapshot of another layout.
   void Save(StateWriter& out) const;
@@ -119,6 +126,7 @@ class World {
   estimator::EpisodeMetrics last_episode_;
   StepMetrics last_step_;
   double episode_return_ = 0.0;
+  bool tracking_ = true;
 };
 
 // The trace row of the world's last step (call before the next Reset), with the C rewards the

@@ -134,6 +134,7 @@ int Benchmark(const TrainFile& tf, const Args& a) {
               "critic opt. %% | s/update |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int n : a.bench_envs) {
     VectorEnv venv(tf.env, n, tf.run.env_threads);
+    venv.SetTracking(false);  // as in training
     TimedEnv env(venv);
     Trainer trainer(tf.trainer, env);
     trainer.RunUpdate();  // warm-up (allocations, first-touch)
@@ -172,6 +173,7 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
   std::ofstream(env_yaml) << "# " << datri::BuildInfoText() << "\n" << datri::ToYamlText(tf.env);
 
   VectorEnv venv(tf.env, tf.run.envs, tf.run.env_threads);
+  venv.SetTracking(false);  // training reads neither the target track nor its metrics
   TimedEnv env(venv);
   Trainer trainer(tf.trainer, env);
   const int N = tf.run.envs;

@@ -8,6 +8,7 @@
 
 #include "agents/core/base/config_error.h"
 #include "agents/core/scripted_policy.h"
+#include "agents/world/global_state.h"
 #include "agents/world/seeds.h"
 #include "tests/unit/env/env_test_util.h"
 #include "trainer/core/env/evaluate.h"
@@ -371,6 +372,73 @@ TEST(VectorEnv, TeamsOf3To16AgentsWork) {
       env.Step(b.actions.data(), b.Out());
       for (float x : b.obs) ASSERT_TRUE(std::isfinite(x));
     }
+  }
+}
+
+// The simulator writes the critic's state with each agent's block made once per world; it must
+// equal the reference encoding of every agent, made from the world alone, bit for bit.
+TEST(VectorEnv, CriticStateEqualsTheReferenceEncodingOfEachAgent) {
+  for (int c : {2, 3, 5}) {
+    world::EnvConfig cfg = FullDifficulty();
+    cfg.num_agents = c;
+    VectorEnv env(cfg, 3, 1);
+    Buffers b(env);
+    env.Reset(4, b.obs.data(), b.state.data());
+    Rng rng(5);
+    std::vector<float> ref(static_cast<std::size_t>(env.state_dim()));
+    for (int k = 0; k < 40; ++k) {
+      RandomActions(rng, b.actions);
+      env.Step(b.actions.data(), b.Out());
+      for (int e = 0; e < 3; ++e) {
+        const world::World& w = env.GetWorld(e);
+        const double elapsed = static_cast<double>(w.step()) / cfg.EpisodeSteps();
+        for (int i = 0; i < c; ++i) {
+          world::EncodeGlobalState(cfg, i, w.agents(), w.detections(), w.target(), w.view(i),
+                                   elapsed, ref.data());
+          const float* got = b.state.data() + (static_cast<std::size_t>(e) * c + i) * env.state_dim();
+          for (int j = 0; j < env.state_dim(); ++j)
+            ASSERT_EQ(got[j], ref[j]) << "C " << c << " env " << e << " agent " << i << " value " << j;
+        }
+      }
+    }
+  }
+}
+
+// Turning the target tracker off (as the trainer does) changes no observation, critic state,
+// reward or episode end, and no metric but the track's; with the track in the observation the
+// world keeps tracking whatever the switch says.
+TEST(VectorEnv, TrackingOffChangesNothingButTheTrack) {
+  for (bool use_track : {false, true}) {
+    world::EnvConfig cfg = FullDifficulty();
+    cfg.observation.use_track = use_track;
+    VectorEnv on(cfg, 4, 1), off(cfg, 4, 1);
+    off.SetTracking(false);
+    Buffers a(on), b(off);
+    on.Reset(6, a.obs.data(), a.state.data());
+    off.Reset(6, b.obs.data(), b.state.data());
+    Rng rng(8);
+    int tracked_on = 0, tracked_off = 0;
+    for (int k = 0; k < 400; ++k) {
+      RandomActions(rng, a.actions);
+      b.actions = a.actions;
+      on.Step(a.actions.data(), a.Out());
+      off.Step(b.actions.data(), b.Out());
+      ASSERT_EQ(a.obs, b.obs) << "step " << k;
+      ASSERT_EQ(a.state, b.state) << "step " << k;
+      ASSERT_EQ(a.reward, b.reward) << "step " << k;
+      ASSERT_EQ(a.terminated, b.terminated) << "step " << k;
+      ASSERT_EQ(a.truncated, b.truncated) << "step " << k;
+      for (int e = 0; e < 4; ++e) {
+        const world::StepMetrics &ma = on.LastStep(e), &mb = off.LastStep(e);
+        ASSERT_EQ(ma.tri_valid, mb.tri_valid);
+        ASSERT_EQ(ma.error_m, mb.error_m);
+        tracked_on += ma.track_valid;
+        tracked_off += mb.track_valid;
+      }
+    }
+    EXPECT_GT(tracked_on, 100);
+    if (use_track) EXPECT_EQ(tracked_off, tracked_on);
+    else EXPECT_EQ(tracked_off, 0);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "trainer/core/env/vec_env.h"
 
+#include <array>
+
 #include "agents/core/base/assert.h"
 #include "agents/core/base/config_error.h"
 #include "agents/world/global_state.h"
@@ -215,9 +217,18 @@ void VectorEnv::WriteObservations(Slot& s, float* obs, bool reset_stack) {
 void VectorEnv::WriteState(const Slot& s, float* state) const {
   const world::World& w = s.world;
   const double elapsed = static_cast<double>(w.step()) / config_.EpisodeSteps();
+  std::array<float, world::kTrueAgentDim * agents::kMaxAgents> blocks;
+  for (int a = 0; a < config_.num_agents; ++a)
+    world::EncodeTrueAgent(config_, w.agent(a), w.detections()[a],
+                           blocks.data() + a * world::kTrueAgentDim);
   for (int i = 0; i < config_.num_agents; ++i)
-    world::EncodeGlobalState(config_, i, w.agents(), w.detections(), w.target(), w.view(i),
-                             elapsed, state + static_cast<std::size_t>(i) * state_dim_);
+    world::EncodeGlobalStateFromBlocks(config_, i, blocks.data(), w.agents(), w.target(),
+                                       w.view(i), elapsed,
+                                       state + static_cast<std::size_t>(i) * state_dim_);
+}
+
+void VectorEnv::SetTracking(bool on) {
+  for (auto& s : worlds_) s->world.SetTracking(on);
 }
 
 void VectorEnv::SetTraceWorlds(int worlds) { trace_worlds_ = std::max(0, std::min(worlds, num_envs_)); }

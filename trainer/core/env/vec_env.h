@@ -47,6 +47,9 @@ class VectorEnv final : public VecEnv {
   // The scripted baseline with the given gains for every (world, agent): actions [N*C*7].
   void ScriptedActions(const agents::ScriptedConfig& config, float* actions) const;
   const world::CurriculumLevels& levels() const { return levels_; }
+  // Every world's target tracking (world::World::SetTracking; on by default). The trainer
+  // turns it off: it reads neither the track nor its metrics, and nothing else changes.
+  void SetTracking(bool on);
   // Every world's full state (bodies, target, streams with their random generators, frame
   // stacks, episode accumulators) and the curriculum levels, so that a resumed training run
   // continues bit-identically. For the same build and configuration: LoadState refuses (false,

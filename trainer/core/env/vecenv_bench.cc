@@ -1,7 +1,9 @@
 // World steps per second of the vectorized environment with the full pipeline: full curriculum
 // difficulty (noise, delays, dropout, randomisation), both dual paths triangulated (privileged
-// reward path), multi-source covariance, C = 2, in the `paper` world (last argument 1) or the
-// `easy` one (0: no occlusion, recall or pose-noise processes). Items = world steps.
+// reward path), multi-source covariance, C = 2, in the `paper` world (fourth argument 1) or the
+// `easy` one (0: no occlusion, recall or pose-noise processes), with the estimator's target
+// tracker (fifth argument 1: as datri-eval runs) or without (0: as datri-train runs).
+// Items = world steps.
 //   vecenv_bench --benchmark_filter=Step --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
@@ -21,6 +23,7 @@ void BM_VecEnvStep(benchmark::State& state) {
   const int envs = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   VectorEnv env(cfg, envs, threads);
+  env.SetTracking(state.range(4) != 0);
   const std::size_t rows = static_cast<std::size_t>(envs) * cfg.num_agents;
   std::vector<float> obs(rows * env.obs_dim()), st(rows * env.state_dim()), fin(st.size()),
       rew(rows), act(rows * kActionDim);
@@ -40,14 +43,16 @@ void BM_VecEnvStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()) * envs,
                          benchmark::Counter::kIsRate);
 }
-// envs, threads, privileged (both paths), paper world
+// envs, threads, privileged (both paths), paper world, tracker
 BENCHMARK(BM_VecEnvStep)
-    ->Args({1024, 1, 1, 1})
-    ->Args({1024, 1, 1, 0})
-    ->Args({1024, 2, 1, 1})
-    ->Args({1024, 1, 0, 1})
-    ->Args({1024, 2, 0, 1})
-    ->Args({4096, 2, 1, 1})
+    ->Args({1024, 1, 1, 1, 1})
+    ->Args({1024, 1, 1, 0, 1})
+    ->Args({1024, 1, 1, 1, 0})
+    ->Args({1024, 1, 1, 0, 0})
+    ->Args({1024, 2, 1, 1, 0})
+    ->Args({1024, 1, 0, 1, 0})
+    ->Args({1024, 2, 0, 1, 0})
+    ->Args({4096, 2, 1, 1, 0})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
