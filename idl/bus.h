@@ -16,8 +16,10 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -100,6 +102,41 @@ TopicInfo EffectiveTopic(const TopicInfo& topic, bool reliable_all);
 // caller's to set (each process has its own). Throws on bad values.
 BusOptions BusOptionsFromEnv(BusOptions base = {});
 
+// One wake-up for the samples of several subscribers: a process that waits both for input and
+// for a time of its own (the channel's next release) sleeps on one of these instead of polling.
+//   auto waker = std::make_shared<bus::Waker>();
+//   sub_a.WakeOnData(waker);  sub_b.WakeOnData(waker);
+//   std::uint64_t seen = waker->count();
+//   ... take what is there ...
+//   waker->WaitUntil(seen, next_release);  // returns at the deadline or on any new sample
+// Notify is called by the backends from their receive threads.
+class Waker {
+ public:
+  using Clock = std::chrono::steady_clock;
+  void Notify() {
+    {
+      std::lock_guard lock(mutex_);
+      ++count_;
+    }
+    cv_.notify_all();
+  }
+  // Notifications so far; pass it to WaitUntil to miss none that came in between.
+  std::uint64_t count() const {
+    std::lock_guard lock(mutex_);
+    return count_;
+  }
+  // Blocks until a notification after `seen` or the deadline; true when notified.
+  bool WaitUntil(std::uint64_t seen, Clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_until(lock, deadline, [&] { return count_ != seen; });
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::uint64_t count_ = 0;
+};
+
 // ---- Backend interface (implemented by idl/fastdds, idl/cyclonedds, idl/inproc) ----
 
 class PublisherImpl {
@@ -116,6 +153,8 @@ class SubscriberImpl {
   // `out` points to a std::vector<T> of the topic's type; new samples are appended.
   virtual void Take(void* out) = 0;
   virtual bool WaitFor(std::chrono::nanoseconds timeout) = 0;
+  // From now on every sample received calls waker->Notify() (at most one waker per subscriber).
+  virtual void WakeOnData(std::shared_ptr<Waker> waker) = 0;
   virtual int MatchedPublishers() const = 0;
 };
 
@@ -146,6 +185,8 @@ class TopicSubscriber {
   void TakeInto(std::vector<T>* out) { impl_->Take(out); }
   // Blocks until at least one sample is available or `timeout` passed; true if data is available.
   bool WaitFor(std::chrono::nanoseconds timeout) { return impl_->WaitFor(timeout); }
+  // Each sample received from now on notifies `waker` (see Waker), once per subscriber.
+  void WakeOnData(std::shared_ptr<Waker> waker) { impl_->WakeOnData(std::move(waker)); }
   int MatchedPublishers() const { return impl_->MatchedPublishers(); }
 
  private:

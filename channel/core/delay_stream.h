@@ -206,6 +206,10 @@ class DelayStream {
   const StreamCounters& counters() const { return counters_; }
   std::size_t in_flight() const { return n_in_flight_; }
   double next_transmission_time() const { return next_tx_time_; }
+  // When the next in-flight packet arrives (the earliest time Advance delivers); +inf when none.
+  double next_arrival_time() const {
+    return n_in_flight_ > 0 ? earliest_arrival_ : std::numeric_limits<double>::infinity();
+  }
   const ChannelProfile& profile() const { return profile_; }
 
  private:

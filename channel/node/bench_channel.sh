@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Added latency of datri-channel (wall release - scheduled release) under load: 16 and 2 agents at
-# 30 Hz each, played by datri-channel-load, then ddsperf ping/pong at 30 Hz as the DDS floor.
+# Added latency of datri-channel (wall release - scheduled release) under load: 16, 8 and 2 agents
+# at 30 Hz each, played by datri-channel-load, then ddsperf ping/pong at 30 Hz as the DDS floor.
 # Usage: channel/node/bench_channel.sh BUILD_DIR [DURATION_S]
 #   BUILD_DIR holds channel/node/datri-channel and datri-channel-load (Release, Cyclone DDS on).
 # Results: <out>/agents<N>/channel.json (added_latency_wall_ms p50/p99/n) and the logs.
@@ -30,6 +30,7 @@ run_case() {
 }
 
 run_case 16
+run_case 8
 run_case 2
 
 if command -v ddsperf >/dev/null; then

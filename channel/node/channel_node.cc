@@ -1,8 +1,10 @@
 #include "channel/node/channel_node.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -54,6 +56,12 @@ ChannelNode::ChannelNode(const runtime::Scenario& scenario, bus::Bus& bus)
       AddLink(static_cast<std::uint32_t>(src), static_cast<std::uint32_t>(dst));
     }
     AddLink(static_cast<std::uint32_t>(src), static_cast<std::uint32_t>(sc_.system.estimator_id));
+  }
+  // Lockstep waits on the agents' states; only the wall clock sleeps on the waker.
+  if (!sc_.system.lockstep) {
+    episode_sub_.WakeOnData(waker_);
+    state_sub_.WakeOnData(waker_);
+    det_sub_.WakeOnData(waker_);
   }
 }
 
@@ -212,6 +220,23 @@ void ChannelNode::Release(double now, std::int64_t now_ns) {
   }
 }
 
+void ChannelNode::WaitForInputOrRelease(std::uint64_t seen, Clock::time_point latest) {
+  // The stop flag is set from a signal handler, which cannot notify: look at it every 100 ms.
+  Clock::time_point deadline = std::min(latest, Clock::now() + std::chrono::milliseconds(100));
+  if (in_episode_) {
+    double next = std::numeric_limits<double>::infinity();
+    for (const Link& l : links_) next = std::min(next, l.stream->next_arrival_time());
+    if (std::isfinite(next)) {
+      // One microsecond late, so that the simulated time of the wake-up is past the arrival
+      // (the conversion back from the wall clock rounds).
+      const std::int64_t wait_ns = clock_.Wall(next) + 1000 - runtime::WallNowNs();
+      deadline = std::min(
+          deadline, Clock::now() + std::chrono::nanoseconds(std::max<std::int64_t>(wait_ns, 0)));
+    }
+  }
+  waker_->WaitUntil(seen, deadline);
+}
+
 void ChannelNode::PublishStats() {
   for (const Link& l : links_) {
     StreamCounters c = l.total;
@@ -289,6 +314,7 @@ int ChannelNode::Run() {
   auto idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);
   int code = 130;
   while (!runtime::StopRequested()) {
+    const std::uint64_t seen = waker_->count();  // a sample from here on wakes the wait below
     bool done = false;
     for (const auto& ep : episode_sub_.Take()) {
       if (const auto why = episode_gate_.Check(ep, runtime::WallNowNs());
@@ -344,7 +370,9 @@ int ChannelNode::Run() {
       next_stats = Clock::now() + std::chrono::milliseconds(500);
     }
     if (sc_.system.lockstep) state_sub_.WaitFor(std::chrono::microseconds(200));
-    else std::this_thread::sleep_for(std::chrono::microseconds(250));
+    else
+      WaitForInputOrRelease(
+          seen, std::min(next_stats, std::chrono::time_point_cast<Clock::duration>(idle_deadline)));
   }
   WriteReport();
   // Lockstep: the last step's releases and StepDone are reliable samples the estimator still

@@ -17,7 +17,9 @@
 // time of the episode (see idl/runtime/scenario.h); the AgentState and Detection of one step
 // are paired (runtime::RecordPairing) into the clean record, its noisy path is the world's
 // (world::NoisyRecord) and the packet is offered to every outgoing link of the source. In wall
-// mode a 0.25 ms loop releases due packets; in lockstep (system.lockstep) step k is offered and
+// mode the loop sleeps on one bus::Waker of its three input topics until a sample arrives or the
+// earliest in-flight packet of any link is due, then takes and releases; in lockstep
+// (system.lockstep) step k is offered and
 // released once every agent's record of step k is in, then a StepDone per receiver announces how
 // many packets it was sent. Added latency = wall release time - scheduled release time; p50/p99
 // are logged at exit and written to <output>/channel.json with the per-link totals (atomically,
@@ -26,6 +28,7 @@
 // cannot be merged) and relays the running episode from where it is.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -81,6 +84,9 @@ class ChannelNode {
   // Lockstep: completes every step whose records from all agents are in.
   void StepLockstep();
   void PublishStats();
+  // Wall clock: sleeps until a sample arrives (any input topic, after notification `seen`), the
+  // next packet is due, or `latest`, whichever comes first.
+  void WaitForInputOrRelease(std::uint64_t seen, std::chrono::steady_clock::time_point latest);
   void WriteReport() const;
 
   const runtime::Scenario& sc_;
@@ -107,6 +113,7 @@ class ChannelNode {
   LogHistogram added_latency_ns_{1e2, 1e11};  // wall ns, 0.1 us .. 100 s
   runtime::EpisodeGate episode_gate_;
   runtime::RejectCounts rejected_;
+  std::shared_ptr<bus::Waker> waker_ = std::make_shared<bus::Waker>();
   std::uint64_t stats_seq_ = 0;
   int episodes_done_ = 0;
 };

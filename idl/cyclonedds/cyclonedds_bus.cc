@@ -297,6 +297,8 @@ class CycloneSubscriber final : public SubscriberImpl, Endpoint {
     }
   }
   ~CycloneSubscriber() override {
+    // Returns once a callback in progress is done, so the waker outlives every Notify.
+    if (waker_) dds_set_listener(entity_, nullptr);
     if (waitset_ > 0) dds_delete(waitset_);
   }
 
@@ -328,6 +330,14 @@ class CycloneSubscriber final : public SubscriberImpl, Endpoint {
     if (rc < 0) Fail("wait on '" + name_ + "' failed", rc);
     return rc > 0;
   }
+  void WakeOnData(std::shared_ptr<Waker> waker) override {
+    waker_ = std::move(waker);
+    dds_listener_t* l = dds_create_listener(waker_.get());
+    dds_lset_data_available(l, [](dds_entity_t, void* arg) { static_cast<Waker*>(arg)->Notify(); });
+    const dds_return_t rc = dds_set_listener(entity_, l);
+    dds_delete_listener(l);
+    if (rc < 0) Fail("cannot set a listener on '" + name_ + "'", rc);
+  }
   int MatchedPublishers() const override {
     dds_subscription_matched_status_t st{};
     dds_get_subscription_matched_status(entity_, &st);
@@ -337,6 +347,7 @@ class CycloneSubscriber final : public SubscriberImpl, Endpoint {
  private:
   dds_entity_t condition_ = 0;
   dds_entity_t waitset_ = 0;
+  std::shared_ptr<Waker> waker_;
 };
 
 class CycloneDdsBus final : public Bus {

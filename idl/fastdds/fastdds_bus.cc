@@ -319,7 +319,10 @@ class FastSubscriber final : public SubscriberImpl {
       Fail("cannot create a reader on '" + std::string(info.name) + "'" + ctx_->access_hint());
     }
   }
-  ~FastSubscriber() override { ctx_->subscriber()->delete_datareader(reader_); }
+  ~FastSubscriber() override {
+    if (waker_) reader_->set_listener(nullptr);
+    ctx_->subscriber()->delete_datareader(reader_);
+  }
 
   void Take(void* out) override {
     auto* v = static_cast<std::vector<T>*>(out);
@@ -338,6 +341,13 @@ class FastSubscriber final : public SubscriberImpl {
         Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
                    static_cast<uint32_t>(ns % 1'000'000'000)));
   }
+  void WakeOnData(std::shared_ptr<Waker> waker) override {
+    waker_ = std::move(waker);
+    listener_.waker = waker_.get();
+    if (reader_->set_listener(&listener_, dds::StatusMask::data_available()) !=
+        ReturnCode_t::RETCODE_OK)
+      Fail("cannot set a listener on a reader");
+  }
   int MatchedPublishers() const override {
     dds::SubscriptionMatchedStatus status;
     reader_->get_subscription_matched_status(status);
@@ -345,9 +355,16 @@ class FastSubscriber final : public SubscriberImpl {
   }
 
  private:
+  struct Listener final : dds::DataReaderListener {
+    void on_data_available(dds::DataReader*) override { waker->Notify(); }
+    Waker* waker = nullptr;
+  };
+
   std::shared_ptr<Context> ctx_;
   dds::DataReader* reader_ = nullptr;
   typename fastdds::VendorType<T>::type sample_;
+  std::shared_ptr<Waker> waker_;
+  Listener listener_;
 };
 
 class FastDdsBus final : public Bus {

@@ -56,12 +56,19 @@ class InprocSubscriber final : public SubscriberImpl, QueueBase {
     std::erase(queues, static_cast<QueueBase*>(this));
   }
   void Push(const std::shared_ptr<const void>& msg) override {
+    std::shared_ptr<Waker> waker;
     {
       std::lock_guard lock(mutex_);
       queue_.push_back(std::static_pointer_cast<const T>(msg));
       while (static_cast<int32_t>(queue_.size()) > capacity_) queue_.pop_front();
+      waker = waker_;
     }
     cv_.notify_all();
+    if (waker) waker->Notify();
+  }
+  void WakeOnData(std::shared_ptr<Waker> waker) override {
+    std::lock_guard lock(mutex_);
+    waker_ = std::move(waker);
   }
   void Take(void* out) override {
     auto* v = static_cast<std::vector<T>*>(out);
@@ -85,6 +92,7 @@ class InprocSubscriber final : public SubscriberImpl, QueueBase {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<const T>> queue_;
+  std::shared_ptr<Waker> waker_;
 };
 
 template <class T>

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -282,6 +283,45 @@ TEST_P(BusConformance, WaitForTimesOutWithoutData) {
   EXPECT_FALSE(sub.WaitFor(milliseconds(100)));
   EXPECT_GE(std::chrono::steady_clock::now() - t0, milliseconds(90));
   EXPECT_TRUE(sub.Take().empty());
+}
+
+// One waker on two subscribers of different topics: a sample on either wakes a waiter at once
+// (long before its deadline), and without samples the waiter sleeps to its deadline.
+TEST_P(BusConformance, OneWakerWakesOnEitherSubscriber) {
+  auto a = NewBus();
+  auto b = NewBus();
+  auto states = b->Subscriber<AgentState>(kTopicAgentState);
+  auto dets = b->Subscriber<Detection>(kTopicDetection);
+  auto waker = std::make_shared<Waker>();
+  states.WakeOnData(waker);
+  dets.WakeOnData(waker);
+  auto state_pub = a->Publisher<AgentState>(kTopicAgentState);
+  auto det_pub = a->Publisher<Detection>(kTopicDetection);
+  ASSERT_TRUE(WaitUntil([&] {
+    return state_pub.MatchedSubscribers() >= 1 && det_pub.MatchedSubscribers() >= 1;
+  }));
+
+  std::uint64_t seen = waker->count();
+  auto t0 = Waker::Clock::now();
+  EXPECT_FALSE(waker->WaitUntil(seen, t0 + milliseconds(100)));
+  EXPECT_GE(Waker::Clock::now() - t0, milliseconds(90));
+
+  // Best-effort topics may lose a sample: publish again until one wakes the waiter.
+  auto woken_by = [&](auto& pub, const auto& msg, auto& sub) {
+    const auto deadline = Waker::Clock::now() + milliseconds(5000);
+    while (Waker::Clock::now() < deadline) {
+      seen = waker->count();
+      pub.Publish(msg);
+      const auto sent = Waker::Clock::now();
+      if (waker->WaitUntil(seen, sent + milliseconds(1000))) {
+        EXPECT_LT(Waker::Clock::now() - sent, milliseconds(900));
+        return WaitUntil([&] { return !sub.Take().empty(); });
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(woken_by(det_pub, MakeSample<Detection>(1), dets));
+  EXPECT_TRUE(woken_by(state_pub, MakeSample<AgentState>(2), states));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, BusConformance, ::testing::ValuesIn(BuiltBackends()),
