@@ -199,17 +199,20 @@ class Bus {
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
 
+  // `partition`: the DDS partition of the endpoint (TopicInfo::partition; empty: the default).
   template <class T>
-  TopicPublisher<T> Publisher(std::string_view topic) {
-    const TopicInfo info = EffectiveTopic(FindTopic(topic), reliable_all_);
+  TopicPublisher<T> Publisher(std::string_view topic, std::string_view partition = {}) {
+    TopicInfo info = EffectiveTopic(FindTopic(topic), reliable_all_);
     CheckTopicType(info, MessageTraits<T>::kType);
+    info.partition = partition;
     return TopicPublisher<T>(CreatePublisher(info));
   }
 
   template <class T>
-  TopicSubscriber<T> Subscriber(std::string_view topic) {
-    const TopicInfo info = EffectiveTopic(FindTopic(topic), reliable_all_);
+  TopicSubscriber<T> Subscriber(std::string_view topic, std::string_view partition = {}) {
+    TopicInfo info = EffectiveTopic(FindTopic(topic), reliable_all_);
     CheckTopicType(info, MessageTraits<T>::kType);
+    info.partition = partition;
     return TopicSubscriber<T>(CreateSubscriber(info));
   }
 

@@ -65,6 +65,8 @@ std::string_view MessageTypeName(MessageType type) {
 
 std::span<const TopicInfo> TopicTable() { return kTopics; }
 
+std::string LinkPartition(std::uint32_t dst) { return "dst-" + std::to_string(dst); }
+
 const TopicInfo& FindTopic(std::string_view name) {
   for (const TopicInfo& t : kTopics) {
     if (t.name == name) return t;

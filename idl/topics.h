@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "idl/messages.h"
@@ -46,7 +47,18 @@ struct TopicInfo {
   MessageType type;
   bool keyed;  // the type has @key fields
   TopicQos qos;
+  // The DDS partition of an endpoint (empty: the default one). Writers and readers meet only
+  // within a partition; a reader's name may be a pattern ('*', '?'). Set per endpoint by
+  // Bus::Publisher / Bus::Subscriber, never in the table.
+  std::string_view partition{};
 };
+
+// The partition of the channel's packets for one receiver (an agent id or the estimator's id):
+// each receiver reads only its own links instead of every link of the team and dropping the
+// others (at C = 16 that is 16 of 17 deliveries of every packet).
+std::string LinkPartition(std::uint32_t dst);
+// Every receiver's link partition, for observers (a reader's pattern).
+inline constexpr std::string_view kEveryLinkPartition = "dst-*";
 
 // All topics, in a fixed order.
 std::span<const TopicInfo> TopicTable();

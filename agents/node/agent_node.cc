@@ -42,10 +42,14 @@ AgentNode::AgentNode(const runtime::Scenario& scenario, bus::Bus& bus, int id)
   if (id < 0 || id >= n_)
     throw datri::ConfigError("--id", "must be in [0, env.num_agents - 1 = " + std::to_string(n_ - 1) + "]");
   if (emulated_) {
-    link_state_sub_[kNoisy].emplace(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState));
-    link_det_sub_[kNoisy].emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkDetection));
-    link_state_sub_[kClean].emplace(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkCleanAgentState));
-    link_det_sub_[kClean].emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkCleanDetection));
+    // Only this agent's links (its partition), not the whole team's.
+    const std::string own = bus::LinkPartition(static_cast<std::uint32_t>(id));
+    using bus::LinkAgentState, bus::LinkDetection;
+    link_state_sub_[kNoisy].emplace(bus.Subscriber<LinkAgentState>(bus::kTopicLinkAgentState, own));
+    link_det_sub_[kNoisy].emplace(bus.Subscriber<LinkDetection>(bus::kTopicLinkDetection, own));
+    link_state_sub_[kClean].emplace(
+        bus.Subscriber<LinkAgentState>(bus::kTopicLinkCleanAgentState, own));
+    link_det_sub_[kClean].emplace(bus.Subscriber<LinkDetection>(bus::kTopicLinkCleanDetection, own));
   }
   if (sc_.system.lockstep) step_done_sub_.emplace(bus.Subscriber<bus::StepDone>(bus::kTopicStepDone));
   if (sc_.env.observation.use_track)

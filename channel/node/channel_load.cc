@@ -51,10 +51,12 @@ int RunLoad(const datri::runtime::Scenario& sc, bus::Bus& bus, const LoadArgs& a
   std::vector<bus::TopicSubscriber<bus::LinkAgentState>> link_state;
   std::vector<bus::TopicSubscriber<bus::LinkDetection>> link_det;
   for (int r = 0; r < a.readers; ++r) {
-    link_state.push_back(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState));
-    link_state.push_back(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkCleanAgentState));
-    link_det.push_back(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkDetection));
-    link_det.push_back(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkCleanDetection));
+    // Every receiver's links (a partition pattern), as all the agents together read them.
+    const std::string_view all = bus::kEveryLinkPartition;
+    link_state.push_back(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState, all));
+    link_state.push_back(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkCleanAgentState, all));
+    link_det.push_back(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkDetection, all));
+    link_det.push_back(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkCleanDetection, all));
   }
   std::uint64_t received = 0;
   auto drain = [&] {

@@ -41,15 +41,13 @@ ChannelNode::ChannelNode(const runtime::Scenario& scenario, bus::Bus& bus)
       episode_sub_(bus.Subscriber<bus::Episode>(bus::kTopicEpisode)),
       state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
       det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
-      link_state_pub_(bus.Publisher<bus::LinkAgentState>(bus::kTopicLinkAgentState)),
-      clean_state_pub_(bus.Publisher<bus::LinkAgentState>(bus::kTopicLinkCleanAgentState)),
-      link_det_pub_(bus.Publisher<bus::LinkDetection>(bus::kTopicLinkDetection)),
-      clean_det_pub_(bus.Publisher<bus::LinkDetection>(bus::kTopicLinkCleanDetection)),
       stats_pub_(bus.Publisher<bus::ChannelStats>(bus::kTopicChannelStats)),
       step_done_pub_(bus.Publisher<bus::StepDone>(bus::kTopicStepDone)),
       episode_gate_(scenario) {
   if (sc_.system.network != runtime::Network::kEmulated)
     throw ConfigError("system.network", "datri-channel runs only with network: emulated");
+  for (int dst = 0; dst < n_; ++dst) outlets_.push_back(MakeOutlet(bus, static_cast<std::uint32_t>(dst)));
+  outlets_.push_back(MakeOutlet(bus, static_cast<std::uint32_t>(sc_.system.estimator_id)));
   for (int src = 0; src < n_; ++src) {
     for (int dst = 0; dst < n_; ++dst) {
       if (dst == src) continue;
@@ -65,10 +63,20 @@ ChannelNode::ChannelNode(const runtime::Scenario& scenario, bus::Bus& bus)
   }
 }
 
+ChannelNode::Outlet ChannelNode::MakeOutlet(bus::Bus& bus, std::uint32_t dst) {
+  const std::string partition = bus::LinkPartition(dst);
+  return Outlet{bus.Publisher<bus::LinkAgentState>(bus::kTopicLinkAgentState, partition),
+                bus.Publisher<bus::LinkAgentState>(bus::kTopicLinkCleanAgentState, partition),
+                bus.Publisher<bus::LinkDetection>(bus::kTopicLinkDetection, partition),
+                bus.Publisher<bus::LinkDetection>(bus::kTopicLinkCleanDetection, partition)};
+}
+
 void ChannelNode::AddLink(std::uint32_t src, std::uint32_t dst) {
   Link l;
   l.src = src;
   l.dst = dst;
+  l.outlet = dst == static_cast<std::uint32_t>(sc_.system.estimator_id) ? static_cast<std::size_t>(n_)
+                                                                        : static_cast<std::size_t>(dst);
   l.stream = std::make_unique<Stream>(sc_.env.channel.inter_agent, 0);
   links_.push_back(std::move(l));
 }
@@ -211,11 +219,12 @@ void ChannelNode::Release(double now, std::int64_t now_ns) {
     if (l.stream->held_gen_time() > -0.5) l.latency_s.Add(now - l.stream->held_gen_time());
     bus::LinkAgentState ls{l.dst, l.src, now_ns, p.state};
     bus::LinkDetection ld{l.dst, l.src, now_ns, p.det};
-    clean_state_pub_.Publish(ls);
-    clean_det_pub_.Publish(ld);
+    Outlet& out = outlets_[l.outlet];
+    out.clean_state.Publish(ls);
+    out.clean_det.Publish(ld);
     runtime::WriteRecord(p.noisy, sc_.env.agent.camera, ls.state, ld.detection);
-    link_state_pub_.Publish(ls);
-    link_det_pub_.Publish(ld);
+    out.state.Publish(ls);
+    out.det.Publish(ld);
     ++released_[l.dst];
   }
 }
@@ -302,13 +311,16 @@ void ChannelNode::WriteReport() const {
 int ChannelNode::Run() {
   {
     const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s);
+    auto receivers = [&] {
+      return static_cast<int>(std::count_if(outlets_.begin(), outlets_.end(),
+                                            [](const Outlet& o) { return o.Matched(); }));
+    };
     while (Clock::now() < deadline && !runtime::StopRequested() &&
-           (link_state_pub_.MatchedSubscribers() < n_ + 1 || link_det_pub_.MatchedSubscribers() < n_ + 1 ||
-            state_sub_.MatchedPublishers() < n_ ||
+           (receivers() < n_ + 1 || state_sub_.MatchedPublishers() < n_ ||
             (sc_.system.lockstep && step_done_pub_.MatchedSubscribers() < n_ + 1)))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    spdlog::info("channel: {} link readers, {} agent writers", link_state_pub_.MatchedSubscribers(),
-                 state_sub_.MatchedPublishers());
+    spdlog::info("channel: {} of {} receivers reading their links, {} agent writers", receivers(),
+                 n_ + 1, state_sub_.MatchedPublishers());
   }
   auto next_stats = Clock::now();
   auto idle_deadline = Clock::now() + std::chrono::duration<double>(sc_.system.settle_s * 6 + 30);

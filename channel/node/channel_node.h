@@ -59,6 +59,7 @@ class ChannelNode {
   using Stream = DelayStream<Packet, world::kStreamCapacity>;
   struct Link {
     std::uint32_t src = 0, dst = 0;
+    std::size_t outlet = 0;  // outlets_ index of dst
     std::unique_ptr<Stream> stream;
     StreamCounters total{};  // over finished episodes
     // Release - generation [simulated s] of the delivered packets: fixed memory, however long
@@ -94,8 +95,14 @@ class ChannelNode {
   bus::TopicSubscriber<bus::Episode> episode_sub_;
   bus::TopicSubscriber<bus::AgentState> state_sub_;
   bus::TopicSubscriber<bus::Detection> det_sub_;
-  bus::TopicPublisher<bus::LinkAgentState> link_state_pub_, clean_state_pub_;
-  bus::TopicPublisher<bus::LinkDetection> link_det_pub_, clean_det_pub_;
+  // The four link writers of one receiver, in its partition (bus::LinkPartition).
+  struct Outlet {
+    bus::TopicPublisher<bus::LinkAgentState> state, clean_state;
+    bus::TopicPublisher<bus::LinkDetection> det, clean_det;
+    bool Matched() const { return state.MatchedSubscribers() >= 1 && det.MatchedSubscribers() >= 1; }
+  };
+  Outlet MakeOutlet(bus::Bus& bus, std::uint32_t dst);
+  std::vector<Outlet> outlets_;  // by receiver: agents 0..C-1, then the estimator
   bus::TopicPublisher<bus::ChannelStats> stats_pub_;
   std::vector<Link> links_;  // links_[src * (n_) + k], k over the n_ - 1 agents + estimator
   bool in_episode_ = false;

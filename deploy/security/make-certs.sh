@@ -70,6 +70,24 @@ topics_xml() {
   for t in $1; do printf '          <topic>datri/%s</topic>\n' "$t"; done
 }
 
+# The channel's packets travel in one partition per receiver (dst-<id>, idl/topics.h
+# LinkPartition); every other topic in the default partition.
+is_link() { [[ $1 == link/* || $1 == link_clean/* ]]; }
+# rules_xml publish|subscribe "topics": one rule for the default partition, one for the links.
+rules_xml() {
+  local kind=$1 t plain="" links=""
+  for t in $2; do if is_link "$t"; then links+=" $t"; else plain+=" $t"; fi; done
+  if [[ -n $plain ]]; then
+    printf '        <%s>\n          <topics>\n%s\n          </topics>\n        </%s>\n' \
+      "$kind" "$(topics_xml "$plain")" "$kind"
+  fi
+  if [[ -n $links ]]; then
+    printf '        <%s>\n          <topics>\n%s\n          </topics>\n' "$kind" "$(topics_xml "$links")"
+    printf '          <partitions>\n            <partition>dst-*</partition>\n          </partitions>\n'
+    printf '        </%s>\n' "$kind"
+  fi
+}
+
 subject_of() { printf 'CN=%s,O=%s' "$1" "$ORG"; }
 
 make_ca() {
@@ -149,16 +167,8 @@ write_permissions() {
       </validity>
       <allow_rule>
         $DOMAINS
-        <publish>
-          <topics>
-$(topics_xml "${PUBLISH[$role]}")
-          </topics>
-        </publish>
-        <subscribe>
-          <topics>
-$(topics_xml "${SUBSCRIBE[$role]}")
-          </topics>
-        </subscribe>
+$(rules_xml publish "${PUBLISH[$role]}")
+$(rules_xml subscribe "${SUBSCRIBE[$role]}")
       </allow_rule>
       <default>DENY</default>
     </grant>

@@ -35,8 +35,10 @@ EstimatorNode::EstimatorNode(const runtime::Scenario& scenario, bus::Bus& bus)
       episode_gate_(scenario) {
   if (sc_.system.lockstep) step_done_sub_.emplace(bus.Subscriber<bus::StepDone>(bus::kTopicStepDone));
   if (sc_.system.network == runtime::Network::kEmulated) {
-    link_state_sub_.emplace(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState));
-    link_det_sub_.emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkDetection));
+    const std::string own =
+        bus::LinkPartition(static_cast<std::uint32_t>(scenario.system.estimator_id));
+    link_state_sub_.emplace(bus.Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState, own));
+    link_det_sub_.emplace(bus.Subscriber<bus::LinkDetection>(bus::kTopicLinkDetection, own));
   } else {
     det_sub_.emplace(bus.Subscriber<bus::Detection>(bus::kTopicDetection));
   }

@@ -233,16 +233,37 @@ class Endpoint {
   }
   ~Endpoint() {
     if (entity_ > 0) dds_delete(entity_);
+    if (own_parent_ > 0) dds_delete(own_parent_);
     dds_delete(topic_);
   }
   Endpoint(const Endpoint&) = delete;
   Endpoint& operator=(const Endpoint&) = delete;
 
  protected:
+  // The parent of the writer or reader: the participant, or in a partition a publisher or
+  // subscriber of its own (partitions are their QoS), deleted with the endpoint.
+  dds_entity_t Parent(const TopicInfo& info, bool writer) {
+    if (info.partition.empty()) return ctx_->participant();
+    QosPtr qos(dds_create_qos());
+    const std::string partition(info.partition);
+    dds_qset_partition1(qos.get(), partition.c_str());
+    own_parent_ = writer ? dds_create_publisher(ctx_->participant(), qos.get(), nullptr)
+                         : dds_create_subscriber(ctx_->participant(), qos.get(), nullptr);
+    if (own_parent_ < 0) {
+      const dds_return_t rc = own_parent_;
+      own_parent_ = 0;
+      Fail("cannot create a " + std::string(writer ? "publisher" : "subscriber") +
+               " in partition '" + partition + "'",
+           rc);
+    }
+    return own_parent_;
+  }
+
   std::shared_ptr<Context> ctx_;
   std::string name_;
   dds_entity_t topic_ = 0;
   dds_entity_t entity_ = 0;
+  dds_entity_t own_parent_ = 0;
 };
 
 template <class T>
@@ -251,7 +272,7 @@ class CyclonePublisher final : public PublisherImpl, Endpoint {
   CyclonePublisher(std::shared_ptr<Context> ctx, const TopicInfo& info)
       : Endpoint(std::move(ctx), info, std::type_identity<T>{}) {
     auto qos = MakeQos(info.qos);
-    entity_ = dds_create_writer(ctx_->participant(), topic_, qos.get(), nullptr);
+    entity_ = dds_create_writer(Parent(info, true), topic_, qos.get(), nullptr);
     if (entity_ < 0) {
       const dds_return_t rc = entity_;
       entity_ = 0;
@@ -282,7 +303,7 @@ class CycloneSubscriber final : public SubscriberImpl, Endpoint {
   CycloneSubscriber(std::shared_ptr<Context> ctx, const TopicInfo& info)
       : Endpoint(std::move(ctx), info, std::type_identity<T>{}) {
     auto qos = MakeQos(info.qos);
-    entity_ = dds_create_reader(ctx_->participant(), topic_, qos.get(), nullptr);
+    entity_ = dds_create_reader(Parent(info, false), topic_, qos.get(), nullptr);
     if (entity_ < 0) {
       const dds_return_t rc = entity_;
       entity_ = 0;

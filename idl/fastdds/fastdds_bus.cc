@@ -212,6 +212,24 @@ class Context {
 
   dds::Publisher* publisher() const { return publisher_; }
   dds::Subscriber* subscriber() const { return subscriber_; }
+  // A publisher / subscriber of its own in `partition` (the caller deletes it with
+  // DeletePublisher / DeleteSubscriber); partitions are a publisher's and subscriber's QoS.
+  dds::Publisher* NewPublisher(std::string_view partition) {
+    dds::PublisherQos qos = dds::PUBLISHER_QOS_DEFAULT;
+    qos.partition().push_back(std::string(partition).c_str());
+    dds::Publisher* p = participant_->create_publisher(qos);
+    if (p == nullptr) Fail("cannot create a publisher in partition '" + std::string(partition) + "'");
+    return p;
+  }
+  dds::Subscriber* NewSubscriber(std::string_view partition) {
+    dds::SubscriberQos qos = dds::SUBSCRIBER_QOS_DEFAULT;
+    qos.partition().push_back(std::string(partition).c_str());
+    dds::Subscriber* s = participant_->create_subscriber(qos);
+    if (s == nullptr) Fail("cannot create a subscriber in partition '" + std::string(partition) + "'");
+    return s;
+  }
+  void DeletePublisher(dds::Publisher* p) { participant_->delete_publisher(p); }
+  void DeleteSubscriber(dds::Subscriber* s) { participant_->delete_subscriber(s); }
   // Appended to the error of a refused writer or reader: access control refuses them.
   const std::string& access_hint() const { return access_hint_; }
 
@@ -279,16 +297,23 @@ class FastPublisher final : public PublisherImpl {
  public:
   FastPublisher(std::shared_ptr<Context> ctx, const TopicInfo& info) : ctx_(std::move(ctx)) {
     dds::Topic* topic = ctx_->GetTopic<T>(info);
-    dds::DataWriterQos qos = WriterBaseQos(ctx_->publisher(), std::string(info.name));
+    if (!info.partition.empty()) own_ = ctx_->NewPublisher(info.partition);
+    dds::Publisher* publisher = own_ ? own_ : ctx_->publisher();
+    dds::DataWriterQos qos = WriterBaseQos(publisher, std::string(info.name));
     ApplyCommonQos(info.qos, &qos);
     if (info.qos.large_data) qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
-    writer_ = ctx_->publisher()->create_datawriter(topic, qos);
+    writer_ = publisher->create_datawriter(topic, qos);
     if (writer_ == nullptr) {
+      if (own_) ctx_->DeletePublisher(own_);
       Fail("cannot create a writer on '" + std::string(info.name) + "'" + ctx_->access_hint());
     }
     name_ = info.name;
   }
-  ~FastPublisher() override { ctx_->publisher()->delete_datawriter(writer_); }
+  ~FastPublisher() override {
+    dds::Publisher* publisher = own_ ? own_ : ctx_->publisher();
+    publisher->delete_datawriter(writer_);
+    if (own_) ctx_->DeletePublisher(own_);
+  }
 
   void Publish(const void* msg) override {
     fastdds::ToVendor(*static_cast<const T*>(msg), &sample_);
@@ -302,6 +327,7 @@ class FastPublisher final : public PublisherImpl {
 
  private:
   std::shared_ptr<Context> ctx_;
+  dds::Publisher* own_ = nullptr;  // in the endpoint's partition, if it has one
   dds::DataWriter* writer_ = nullptr;
   std::string name_;
   typename fastdds::VendorType<T>::type sample_;
@@ -312,16 +338,21 @@ class FastSubscriber final : public SubscriberImpl {
  public:
   FastSubscriber(std::shared_ptr<Context> ctx, const TopicInfo& info) : ctx_(std::move(ctx)) {
     dds::Topic* topic = ctx_->GetTopic<T>(info);
-    dds::DataReaderQos qos = ReaderBaseQos(ctx_->subscriber(), std::string(info.name));
+    if (!info.partition.empty()) own_ = ctx_->NewSubscriber(info.partition);
+    dds::Subscriber* subscriber = own_ ? own_ : ctx_->subscriber();
+    dds::DataReaderQos qos = ReaderBaseQos(subscriber, std::string(info.name));
     ApplyCommonQos(info.qos, &qos);
-    reader_ = ctx_->subscriber()->create_datareader(topic, qos);
+    reader_ = subscriber->create_datareader(topic, qos);
     if (reader_ == nullptr) {
+      if (own_) ctx_->DeleteSubscriber(own_);
       Fail("cannot create a reader on '" + std::string(info.name) + "'" + ctx_->access_hint());
     }
   }
   ~FastSubscriber() override {
     if (waker_) reader_->set_listener(nullptr);
-    ctx_->subscriber()->delete_datareader(reader_);
+    dds::Subscriber* subscriber = own_ ? own_ : ctx_->subscriber();
+    subscriber->delete_datareader(reader_);
+    if (own_) ctx_->DeleteSubscriber(own_);
   }
 
   void Take(void* out) override {
@@ -361,6 +392,7 @@ class FastSubscriber final : public SubscriberImpl {
   };
 
   std::shared_ptr<Context> ctx_;
+  dds::Subscriber* own_ = nullptr;  // in the endpoint's partition, if it has one
   dds::DataReader* reader_ = nullptr;
   typename fastdds::VendorType<T>::type sample_;
   std::shared_ptr<Waker> waker_;

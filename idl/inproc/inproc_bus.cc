@@ -2,6 +2,8 @@
 // Semantics follow the topic table: keep-last depth per key value is approximated by a bound of
 // max_samples per subscriber queue (oldest dropped), transient-local topics replay the last
 // history_depth messages to new subscribers. Used by tests and the single-process mode.
+#include <fnmatch.h>
+
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -18,13 +20,27 @@ namespace {
 
 class QueueBase {
  public:
+  explicit QueueBase(std::string partition) : partition_(std::move(partition)) {}
   virtual ~QueueBase() = default;
   virtual void Push(const std::shared_ptr<const void>& msg) = 0;
+  // Whether a writer of `partition` reaches this reader (DDS: the reader's name may be a
+  // pattern; the empty name is the default partition).
+  bool Reaches(const std::string& partition) const {
+    return partition_ == partition || fnmatch(partition_.c_str(), partition.c_str(), 0) == 0;
+  }
+
+ private:
+  std::string partition_;
+};
+
+struct Retained {
+  std::string partition;
+  std::shared_ptr<const void> msg;
 };
 
 struct TopicEntry {
   std::vector<QueueBase*> queues;
-  std::deque<std::shared_ptr<const void>> retained;  // transient-local history
+  std::deque<Retained> retained;  // transient-local history
   int publishers = 0;
 };
 
@@ -42,11 +58,14 @@ template <class T>
 class InprocSubscriber final : public SubscriberImpl, QueueBase {
  public:
   InprocSubscriber(uint32_t domain, const TopicInfo& topic)
-      : key_(domain, std::string(topic.name)), capacity_(topic.qos.max_samples) {
+      : QueueBase(std::string(topic.partition)),
+        key_(domain, std::string(topic.name)),
+        capacity_(topic.qos.max_samples) {
     Registry& reg = Registry::Get();
     std::lock_guard lock(reg.mutex);
     TopicEntry& entry = reg.topics[key_];
-    for (const auto& m : entry.retained) Push(m);
+    for (const auto& r : entry.retained)
+      if (Reaches(r.partition)) Push(r.msg);
     entry.queues.push_back(this);
   }
   ~InprocSubscriber() override {
@@ -100,6 +119,7 @@ class InprocPublisher final : public PublisherImpl {
  public:
   InprocPublisher(uint32_t domain, const TopicInfo& topic)
       : key_(domain, std::string(topic.name)),
+        partition_(topic.partition),
         retain_(topic.qos.durability == Durability::kTransientLocal ? topic.qos.history_depth : 0) {
     Registry& reg = Registry::Get();
     std::lock_guard lock(reg.mutex);
@@ -118,20 +138,34 @@ class InprocPublisher final : public PublisherImpl {
     Registry& reg = Registry::Get();
     std::lock_guard lock(reg.mutex);
     TopicEntry& entry = reg.topics[key_];
-    for (QueueBase* q : entry.queues) q->Push(copy);
+    for (QueueBase* q : entry.queues)
+      if (q->Reaches(partition_)) q->Push(copy);
     if (retain_ > 0) {
-      entry.retained.push_back(copy);
-      while (static_cast<int32_t>(entry.retained.size()) > retain_) entry.retained.pop_front();
+      entry.retained.push_back({partition_, copy});
+      // The history is per writer in DDS; here per topic, so a writer counts only its own.
+      int32_t own = 0;
+      for (const auto& r : entry.retained) own += r.partition == partition_;
+      for (auto it = entry.retained.begin(); own > retain_ && it != entry.retained.end();) {
+        if (it->partition == partition_) {
+          it = entry.retained.erase(it);
+          --own;
+        } else {
+          ++it;
+        }
+      }
     }
   }
   int MatchedSubscribers() const override {
     Registry& reg = Registry::Get();
     std::lock_guard lock(reg.mutex);
-    return static_cast<int>(reg.topics[key_].queues.size());
+    int n = 0;
+    for (const QueueBase* q : reg.topics[key_].queues) n += q->Reaches(partition_);
+    return n;
   }
 
  private:
   std::pair<uint32_t, std::string> key_;
+  std::string partition_;
   int32_t retain_;
 };
 

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "idl/bus.h"
@@ -322,6 +324,44 @@ TEST_P(BusConformance, OneWakerWakesOnEitherSubscriber) {
   };
   EXPECT_TRUE(woken_by(det_pub, MakeSample<Detection>(1), dets));
   EXPECT_TRUE(woken_by(state_pub, MakeSample<AgentState>(2), states));
+}
+
+// Partitions: a reader in one receiver's link partition gets that partition's samples only, a
+// reader with the pattern gets every partition's, a reader in the default partition none.
+TEST_P(BusConformance, LinkPartitionsReachOnlyTheirReaders) {
+  auto a = NewBus();
+  auto b = NewBus();
+  auto to3 = b->Subscriber<LinkAgentState>(kTopicLinkAgentState, LinkPartition(3));
+  auto every = b->Subscriber<LinkAgentState>(kTopicLinkAgentState, kEveryLinkPartition);
+  auto plain = b->Subscriber<LinkAgentState>(kTopicLinkAgentState);
+  auto pub3 = a->Publisher<LinkAgentState>(kTopicLinkAgentState, LinkPartition(3));
+  auto pub5 = a->Publisher<LinkAgentState>(kTopicLinkAgentState, LinkPartition(5));
+  ASSERT_TRUE(WaitUntil([&] {
+    return pub3.MatchedSubscribers() >= 2 && pub5.MatchedSubscribers() >= 1;
+  }));
+  EXPECT_EQ(pub3.MatchedSubscribers(), 2);  // to3 and every; not plain
+  EXPECT_EQ(pub5.MatchedSubscribers(), 1);  // every
+  LinkAgentState m3 = MakeSample<LinkAgentState>(1), m5 = MakeSample<LinkAgentState>(2);
+  m3.dst_id = 3;
+  m5.dst_id = 5;
+  std::vector<LinkAgentState> got3, got_every, got_plain;
+  const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
+  auto has = [](const std::vector<LinkAgentState>& v, std::uint32_t dst) {
+    return std::any_of(v.begin(), v.end(), [&](const auto& m) { return m.dst_id == dst; });
+  };
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(has(got3, 3) && has(got_every, 3) && has(got_every, 5))) {
+    pub3.Publish(m3);
+    pub5.Publish(m5);
+    std::this_thread::sleep_for(milliseconds(50));
+    to3.TakeInto(&got3);
+    every.TakeInto(&got_every);
+    plain.TakeInto(&got_plain);
+  }
+  EXPECT_TRUE(has(got3, 3));
+  EXPECT_FALSE(has(got3, 5)) << "a sample of another receiver's partition arrived";
+  EXPECT_TRUE(has(got_every, 3) && has(got_every, 5));
+  EXPECT_TRUE(got_plain.empty()) << "the default partition received partitioned samples";
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, BusConformance, ::testing::ValuesIn(BuiltBackends()),

@@ -74,8 +74,8 @@ int main(int argc, char** argv) {
       st_sub.emplace(bus->Subscriber<AgentState>(kTopicAgentState));
       det_sub.emplace(bus->Subscriber<Detection>(kTopicDetection));
     } else {
-      lst_sub.emplace(bus->Subscriber<LinkAgentState>(kTopicLinkAgentState));
-      ldet_sub.emplace(bus->Subscriber<LinkDetection>(kTopicLinkDetection));
+      lst_sub.emplace(bus->Subscriber<LinkAgentState>(kTopicLinkAgentState, kEveryLinkPartition));
+      ldet_sub.emplace(bus->Subscriber<LinkDetection>(kTopicLinkDetection, kEveryLinkPartition));
     }
     std::map<std::uint32_t, AgentTally> agents;
     std::map<std::uint32_t, std::uint32_t> episode_steps;  // episode id -> steps (from its end)

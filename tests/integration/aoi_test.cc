@@ -172,7 +172,8 @@ TEST(IntegrationAoi, AgeOfInformationMatchesTheConfiguredChannel) {
   auto episode_sub = bus->Subscriber<bus::Episode>(bus::kTopicEpisode);
   auto target_sub = bus->Subscriber<bus::TargetState>(bus::kTopicTargetState);
   auto estimate_sub = bus->Subscriber<bus::TargetEstimate>(bus::kTopicTargetEstimate);
-  auto link_sub = bus->Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState);
+  auto link_sub =
+      bus->Subscriber<bus::LinkAgentState>(bus::kTopicLinkAgentState, bus::kEveryLinkPartition);
   auto transition_sub = bus->Subscriber<bus::Transition>(bus::kTopicTransition);
 
   std::vector<std::string> argv = {DATRI_LAUNCH_EXE, "--config", DATRI_SCENARIO_FILE, "--log-level", "warn"};

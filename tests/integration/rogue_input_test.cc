@@ -132,15 +132,23 @@ void PublishForgeries(const runtime::Scenario& sc, bus::Bus& b) {
 
   auto states = b.Publisher<bus::AgentState>(bus::kTopicAgentState);
   auto dets = b.Publisher<bus::Detection>(bus::kTopicDetection);
-  auto link_states = b.Publisher<bus::LinkAgentState>(bus::kTopicLinkAgentState);
-  auto link_dets = b.Publisher<bus::LinkDetection>(bus::kTopicLinkDetection);
+  // Into the link partitions of agent 0 and the estimator, as the channel writes them.
+  std::vector<bus::TopicPublisher<bus::LinkAgentState>> link_states;
+  std::vector<bus::TopicPublisher<bus::LinkDetection>> link_dets;
+  const std::uint32_t receivers[] = {0u, estimator};
+  for (std::uint32_t dst : receivers) {
+    link_states.push_back(
+        b.Publisher<bus::LinkAgentState>(bus::kTopicLinkAgentState, bus::LinkPartition(dst)));
+    link_dets.push_back(
+        b.Publisher<bus::LinkDetection>(bus::kTopicLinkDetection, bus::LinkPartition(dst)));
+  }
   for (const bus::AgentState& s : {future_state, zero_q, impostor_state}) {
     states.Publish(s);
-    for (std::uint32_t dst : {0u, estimator}) link_states.Publish({dst, 1, step1, s});
+    for (std::size_t k = 0; k < 2; ++k) link_states[k].Publish({receivers[k], 1, step1, s});
   }
   dets.Publish(future_det);
   dets.Publish(impostor_det);
-  for (std::uint32_t dst : {0u, estimator}) link_dets.Publish({dst, 1, step1, future_det});
+  for (std::size_t k = 0; k < 2; ++k) link_dets[k].Publish({receivers[k], 1, step1, future_det});
 
   const std::uint32_t last = static_cast<std::uint32_t>(sc.system.episodes - 1);
   const auto steps = static_cast<std::uint32_t>(sc.env.EpisodeSteps());
