@@ -303,12 +303,22 @@ int Train(const TrainFile& tf, const Args& a, const std::string& config_text,
   }
   if (tty) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A run stopped before its budget is not finished: its policy is interrupted.policy, and
+  // final.policy (what scripts look for) appears only once the budget is spent (or a --forever
+  // run is stopped, its normal end).
+  const bool finished = a.forever || last_reason != "interrupted";
+  const std::string out_policy =
+      finished ? policy_path : (fs::path(a.out) / "interrupted.policy").string();
   trainer.SaveCheckpoint(ckpt);
-  trainer.ExportPolicy(policy_path);
+  trainer.ExportPolicy(out_policy);
   const std::int64_t gstep = trainer.global_step() / N;
   spdlog::info("stopped ({}): {} updates, {} global steps, {} env steps, {:.1f} s wall",
                last_reason, trainer.num_updates(), gstep, trainer.global_step(), wall);
-  spdlog::info("checkpoint {}, curves {}, policy {}", ckpt, curve_path, policy_path);
+  spdlog::info("checkpoint {}, curves {}, policy {}", ckpt, curve_path, out_policy);
+  if (!finished) {
+    spdlog::warn("the budget was not spent: continue with --resume {}", ckpt);
+    return 130;
+  }
   std::printf("evaluate with:\n  datri-eval --config %s --policy %s --episodes 1000 --json %s\n",
               env_yaml.c_str(), policy_path.c_str(),
               (fs::path(a.out) / "eval.json").string().c_str());

@@ -2,7 +2,8 @@
 # datri-train needs a budget: with none (no --steps / --wall, none in the run file) it exits 2
 # before writing anything, naming the flags that set one; a budget in the run file is enough;
 # --forever cannot be combined with a budget, and a --forever run ends at SIGINT (as Ctrl-C) after
-# the update under way, exit 0, with the checkpoint and the policy saved, as its message says.
+# the update under way, exit 0, with the checkpoint and the policy saved, as its message says; a
+# budgeted run stopped so exits 130 with the checkpoint and interrupted.policy, no final.policy.
 #   datri_train_budget_test.sh <datri-train>
 set -uo pipefail
 # -h/--help: this header; missing arguments: the header on stderr, exit 2.
@@ -54,4 +55,21 @@ grep -q "until Ctrl-C" "$dir/forever.log" || fail "--forever does not say how to
 grep -q "stopped (interrupted)" "$dir/forever.log" || { cat "$dir/forever.log"; fail "not stopped by SIGINT"; }
 [[ -s $dir/forever/checkpoint.pt && -s $dir/forever/final.policy ]] ||
   fail "SIGINT did not save checkpoint.pt and final.policy"
+
+# A run with a budget stopped before it is spent: exit 130, the checkpoint and
+# interrupted.policy, and no final.policy (which scripts take for a finished run).
+"$train" --config "$dir/run.yaml" --steps 100000 --out "$dir/cut" --quiet > "$dir/cut.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  [[ $(wc -l 2>/dev/null < "$dir/cut/curves.csv" || echo 0) -ge 3 ]] && break
+  sleep 0.1
+done
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+[[ $rc -eq 130 ]] || { cat "$dir/cut.log"; fail "budgeted run after SIGINT: exit $rc, expected 130"; }
+[[ -s $dir/cut/checkpoint.pt && -s $dir/cut/interrupted.policy ]] ||
+  { cat "$dir/cut.log"; fail "SIGINT did not save checkpoint.pt and interrupted.policy"; }
+[[ ! -e $dir/cut/final.policy ]] || fail "an interrupted budgeted run wrote final.policy"
+grep -q "resume" "$dir/cut.log" || fail "an interrupted run does not say how to continue"
 echo "PASS"
