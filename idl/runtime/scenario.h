@@ -23,6 +23,9 @@
 //     restart: never           # never: a failed process stops the run (exit 1) | on-failure:
 //                              # datri-launch restarts it with --resume and the run goes on
 //     max_restarts: 3          # on-failure: restarts allowed per process, [1, 100]
+//     channel_nice: -10        # scheduling priority of datri-channel, [-20, 19]; 0 leaves it
+//                              # (a negative value needs root or CAP_SYS_NICE; without them the
+//                              # channel says so and runs at the default)
 //     security:                # DDS Security, builtin plugins (deploy/README.md, "DDS Security")
 //       enabled: false         # authenticated, access-controlled, encrypted participants
 //       dir: certs             # what deploy/security/make-certs.sh wrote (relative: to the file)
@@ -106,6 +109,9 @@ struct SystemConfig {
   // each node's header for what it continues and what it sits out.
   Restart restart = Restart::kNever;
   int max_restarts = 3;
+  // The emulator's release times are the experiment's: on a host shared with the agents it is
+  // scheduled ahead of them (at 16 agents on 2 cores it otherwise waits on the run queue).
+  int channel_nice = -10;
   SecurityConfig security;
 
   bool operator==(const SystemConfig&) const = default;
@@ -156,6 +162,7 @@ void VisitFields(C& s, V& v) {
                                "a step a process lost (use restart: never with lockstep)");
   });
   v("max_restarts", s.max_restarts, Range(1, 100));
+  v("channel_nice", s.channel_nice, Range(-20, 19));
   v("security", s.security, [&s](std::string_view field, const SecurityConfig& security) {
     CheckSecuredSystem(std::string(field) + ".enabled", security.enabled, s);
   });

@@ -98,6 +98,7 @@ runtime::Scenario NonDefaultScenario() {
   y.settle_s = 3.0;
   y.restart = runtime::Restart::kOnFailure;
   y.max_restarts = 5;
+  y.channel_nice = 5;
   y.security = {true, "certs"};
   return s;
 }
@@ -170,6 +171,8 @@ TEST(ScenarioConfig, ErrorsNameTheFullPath) {
             "system.restart: unknown value 'always' (expected one of never, on-failure)");
   EXPECT_EQ(ScenarioError("system: {restart: on-failure, max_restarts: 0}"),
             "system.max_restarts: value 0 outside valid range [1, 100]");
+  EXPECT_EQ(ScenarioError("system: {channel_nice: -21}"),
+            "system.channel_nice: value -21 outside valid range [-20, 19]");
   EXPECT_EQ(ScenarioError("system: {dds_override: {agent_1: cyclonedds}, security: {enabled: true}}"),
             "system.security.enabled: DDS Security needs one vendor for every process, but agent_1 "
             "uses cyclonedds and the others fastdds: secured Fast DDS 2.9 and Cyclone DDS 0.10 "
