@@ -41,15 +41,22 @@ rc=$?
 [[ $rc -eq 2 ]] && grep -q "excludes" "$dir/both.log" ||
   { cat "$dir/both.log"; fail "--forever with --steps: exit $rc, expected 2 naming the conflict"; }
 
-"$train" --config "$dir/run.yaml" --forever --out "$dir/forever" --quiet > "$dir/forever.log" 2>&1 &
-pid=$!
-for _ in $(seq 600); do
-  [[ $(wc -l 2>/dev/null < "$dir/forever/curves.csv" || echo 0) -ge 3 ]] && break
-  sleep 0.1
-done
-kill -INT "$pid"
-wait "$pid"
-rc=$?
+# interrupt NAME ARGS...: runs datri-train into $dir/NAME, sends SIGINT after two updates, sets rc.
+interrupt() {
+  local name=$1
+  shift
+  "$train" --config "$dir/run.yaml" "$@" --out "$dir/$name" --quiet > "$dir/$name.log" 2>&1 &
+  local pid=$!
+  for _ in $(seq 600); do
+    [[ $(wc -l 2>/dev/null < "$dir/$name/curves.csv" || echo 0) -ge 3 ]] && break
+    sleep 0.1
+  done
+  kill -INT "$pid"
+  wait "$pid"
+  rc=$?
+}
+
+interrupt forever --forever
 [[ $rc -eq 0 ]] || { cat "$dir/forever.log"; fail "--forever after SIGINT: exit $rc"; }
 grep -q "until Ctrl-C" "$dir/forever.log" || fail "--forever does not say how to stop"
 grep -q "stopped (interrupted)" "$dir/forever.log" || { cat "$dir/forever.log"; fail "not stopped by SIGINT"; }
@@ -58,15 +65,7 @@ grep -q "stopped (interrupted)" "$dir/forever.log" || { cat "$dir/forever.log"; 
 
 # A run with a budget stopped before it is spent: exit 130, the checkpoint and
 # interrupted.policy, and no final.policy (which scripts take for a finished run).
-"$train" --config "$dir/run.yaml" --steps 100000 --out "$dir/cut" --quiet > "$dir/cut.log" 2>&1 &
-pid=$!
-for _ in $(seq 600); do
-  [[ $(wc -l 2>/dev/null < "$dir/cut/curves.csv" || echo 0) -ge 3 ]] && break
-  sleep 0.1
-done
-kill -INT "$pid"
-wait "$pid"
-rc=$?
+interrupt cut --steps 100000
 [[ $rc -eq 130 ]] || { cat "$dir/cut.log"; fail "budgeted run after SIGINT: exit $rc, expected 130"; }
 [[ -s $dir/cut/checkpoint.pt && -s $dir/cut/interrupted.policy ]] ||
   { cat "$dir/cut.log"; fail "SIGINT did not save checkpoint.pt and interrupted.policy"; }
