@@ -18,6 +18,7 @@ constexpr int kDetDim = 4;
 constexpr int kMateBaseDim = 15;
 constexpr int kTriDim = 5;
 constexpr int kTrackDim = 9;
+constexpr int kNearestMateDim = 8;
 
 float F(double x) { return static_cast<float>(x); }
 
@@ -86,6 +87,40 @@ void TriangulateView(AgentView& view, const CameraConfig& camera,
       std::span<const estimator::CameraObservation>(cams.data(), cams.size()), estimator, model);
 }
 
+// The nearest_mate block (observation.h) from the held records of ego and teammates.
+static float* WriteNearestMate(const AgentView& view, const AgentConfig& agent,
+                               const ObservationConfig& config, float* o) {
+  const AgentRecord& e = view.ego.record;
+  const Eigen::Vector3d p_i(e.p_W[0], e.p_W[1], e.p_W[2]);
+  const AgentRecord* nearest = nullptr;
+  double best = 0.0;
+  for (int m = 0; m < view.num_agents - 1; ++m) {
+    const HeldRecord& h = view.mates[m];
+    if (!h.has_data) continue;
+    const double d =
+        (Eigen::Vector3d(h.record.p_W[0], h.record.p_W[1], h.record.p_W[2]) - p_i).norm();
+    if (!nearest || d < best) {
+      nearest = &h.record;
+      best = d;
+    }
+  }
+  if (!nearest) {
+    for (int k = 0; k < kNearestMateDim; ++k) *o++ = 0.0f;
+    return o;
+  }
+  const DynamicsConfig& dyn = agent.dynamics;
+  const Eigen::Vector3d rel =
+      Eigen::Vector3d(nearest->p_W[0], nearest->p_W[1], nearest->p_W[2]) - p_i;
+  const Eigen::Vector3d dir = best > 1e-9 ? Eigen::Vector3d(rel / best) : Eigen::Vector3d::Zero();
+  *o++ = 1.0f;
+  for (int k = 0; k < 3; ++k) *o++ = F(dir[k]);
+  *o++ = F(std::min(best / config.nearest_mate_scale_m, 1.0));
+  *o++ = F((nearest->v_W[0] - e.v_W[0]) / dyn.vel_xy_scale);
+  *o++ = F((nearest->v_W[1] - e.v_W[1]) / dyn.vel_xy_scale);
+  *o++ = F((nearest->v_W[2] - e.v_W[2]) / dyn.vel_z_scale);
+  return o;
+}
+
 std::vector<ObsBlock> FrameLayout(int num_agents, const ObservationConfig& config) {
   std::vector<ObsBlock> blocks;
   blocks.push_back({"ego_state", kEgoDim});
@@ -95,6 +130,7 @@ std::vector<ObsBlock> FrameLayout(int num_agents, const ObservationConfig& confi
   blocks.push_back(
       {config.monocular_fallback ? "triangulation_or_monocular" : "triangulation", kTriDim});
   if (config.use_track) blocks.push_back({"track", kTrackDim});
+  if (config.nearest_mate) blocks.push_back({"nearest_mate", kNearestMateDim});
   blocks.push_back({"prev_action", static_cast<int>(kActionDim)});
   return blocks;
 }
@@ -127,7 +163,8 @@ std::string PolicyLayoutMismatch(const std::vector<PolicyObsField>& recorded,
 
 int FrameDim(int num_agents, const ObservationConfig& config) {
   return kEgoDim + kDetDim + (num_agents - 1) * (kMateBaseDim + (config.use_aoi ? 1 : 0)) +
-         kTriDim + (config.use_track ? kTrackDim : 0) + static_cast<int>(kActionDim);
+         kTriDim + (config.use_track ? kTrackDim : 0) +
+         (config.nearest_mate ? kNearestMateDim : 0) + static_cast<int>(kActionDim);
 }
 
 int ObservationDim(int num_agents, const ObservationConfig& config) {
@@ -198,6 +235,7 @@ void EncodeFrame(const AgentView& view, const AgentConfig& agent, const Observat
       for (int k = 0; k < kTrackDim; ++k) *o++ = 0.0f;
     }
   }
+  if (config.nearest_mate) o = WriteNearestMate(view, agent, config, o);
   for (std::size_t k = 0; k < kActionDim; ++k) *o++ = F(view.prev_action[k]);
   DATRI_ASSERT(o - out == FrameDim(view.num_agents, config), "observation layout mismatch");
 }

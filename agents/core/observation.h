@@ -20,6 +20,9 @@
 //                       clip(log10(sqrt tr P_pos), -2, 2)/2, min(age / aoi_scale, aoi_clip): the
 //                       estimator's track of the step before, predicted to this step (zeros
 //                       without a track)
+//   nearest_mate     8  only with observation.nearest_mate: valid, unit direction to the nearest
+//                       held teammate (3), min(distance / nearest_mate_scale_m, 1), its velocity
+//                       relative to the ego (3, / vel scales); zeros without a held teammate
 //   prev_action      7
 // With C = 2 and AoI: 12 + 4 + 16 + 5 + 7 = 44 values (53 with the track). L = observation.position_scale_m.
 // Frame stacking (K frames, skip S) concatenates the frames of steps k, k-S, ..., k-(K-1)S,

@@ -24,6 +24,12 @@ struct ObservationConfig {
   // to the observation: where the target is now, its velocity, uncertainty and the age of the
   // newest record in it. Beyond the paper; off by default (another policy layout when on).
   bool use_track = false;
+  // Add the nearest teammate (by its held record) in the frame a collision is judged in: from
+  // C = 3 on, the mate blocks hold each teammate's position on the scale of the scene
+  // (position_scale_m), where the 5 m of a collision are a few hundredths. Beyond the paper; off
+  // by default (another policy layout when on).
+  bool nearest_mate = false;
+  double nearest_mate_scale_m = 20.0;  // distances observed as min(d / scale, 1), m, > 0
 
   bool operator==(const ObservationConfig&) const = default;
 };
@@ -78,6 +84,8 @@ void VisitFields(C& c, V& v) {
   v("position_scale_m", c.position_scale_m, Above(0.0));
   v("monocular_fallback", c.monocular_fallback);
   v("use_track", c.use_track);
+  v("nearest_mate", c.nearest_mate);
+  v("nearest_mate_scale_m", c.nearest_mate_scale_m, Above(0.0));
 }
 
 template <ConfigOf<RewardConfig> C, class V>

@@ -18,7 +18,9 @@ inline AgentConfig NonDefaultAgent() {
   return c;
 }
 
-inline ObservationConfig NonDefaultObservation() { return {false, 4, 12, 0.25, 8.0, 50.0, true, true}; }
+inline ObservationConfig NonDefaultObservation() {
+  return {false, 4, 12, 0.25, 8.0, 50.0, true, true, true, 15.0};
+}
 
 inline RewardConfig NonDefaultReward() {
   RewardConfig r;

@@ -210,6 +210,45 @@ TEST(Observation, TrackBlockEncodesTheHandComputedValues) {
   EXPECT_FLOAT_EQ(o[at + 8], static_cast<float>(oc.aoi_clip));
 }
 
+// The nearest held teammate, by hand: of a teammate 50 m east and one 12 m north moving
+// (0, 2, 1) m/s, the second, with the ego's (3, 0, 0) m/s taken off; without that record the
+// first, its distance clipped at the scale; with no teammate held, zeros.
+TEST(Observation, NearestMateBlockEncodesTheHandComputedValues) {
+  AgentView v = HandView();
+  v.num_agents = 3;
+  v.mates[1].has_data = true;
+  v.mates[1].record.p_W[0] = 10;
+  v.mates[1].record.p_W[1] = -8;
+  v.mates[1].record.p_W[2] = 30;
+  v.mates[1].record.v_W[1] = 2;
+  v.mates[1].record.v_W[2] = 1;
+  AgentConfig agent;
+  ObservationConfig oc;
+  RewardConfig rc;
+  std::vector<float> plain(static_cast<std::size_t>(FrameDim(3, oc)));
+  EncodeFrame(v, agent, oc, rc, plain.data());
+  oc.nearest_mate = true;
+  ASSERT_EQ(FrameDim(3, oc), FrameDim(3, ObservationConfig{}) + 8);
+  const auto layout = FrameLayout(3, oc);
+  ASSERT_EQ(layout[layout.size() - 2].name, "nearest_mate");
+  std::vector<float> o(static_cast<std::size_t>(FrameDim(3, oc)));
+  EncodeFrame(v, agent, oc, rc, o.data());
+  const std::size_t at = plain.size() - kActionDim;
+  for (std::size_t k = 0; k < at; ++k) EXPECT_EQ(o[k], plain[k]) << k;
+  for (std::size_t k = 0; k < kActionDim; ++k) EXPECT_EQ(o[at + 8 + k], plain[at + k]) << k;
+  const DynamicsConfig& d = agent.dynamics;
+  const double want[8] = {1, 0, 1, 0, 12.0 / 20.0, -3.0 / d.vel_xy_scale, 2.0 / d.vel_xy_scale,
+                          1.0 / d.vel_z_scale};
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_NEAR(o[at + k], want[k], 1e-6) << k;
+  v.mates[1].has_data = false;
+  EncodeFrame(v, agent, oc, rc, o.data());
+  const double far[8] = {1, 1, 0, 0, 1, -3.0 / d.vel_xy_scale, 0, 0};
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_NEAR(o[at + k], far[k], 1e-6) << k;
+  v.mates[0].has_data = false;
+  EncodeFrame(v, agent, oc, rc, o.data());
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(o[at + k], 0.0f) << k;
+}
+
 TEST(Observation, FrameStackIsNewestFirstWithSkip) {
   FrameStack s(1, 3, 2);  // frames t, t-2, t-4
   float f = 0;
@@ -237,9 +276,10 @@ TEST(Observation, DocumentedTableMatchesTheLayout) {
   std::vector<std::pair<std::string, int>> documented;
   for (std::sregex_iterator it(text.begin(), text.end(), row), end; it != end; ++it)
     documented.emplace_back((*it)[1], std::stoi((*it)[2]));
-  // The table lists every block, the optional track block included.
+  // The table lists every block, the optional track and nearest-mate blocks included.
   ObservationConfig with_track;
   with_track.use_track = true;
+  with_track.nearest_mate = true;
   const auto layout = FrameLayout(2, with_track);
   ASSERT_EQ(documented.size(), layout.size());
   for (std::size_t k = 0; k < layout.size(); ++k) {
