@@ -95,6 +95,7 @@ Policy::Policy(const PolicyFile& f, const std::string& source, int expected_hidd
       hidden_size_(expected_hidden),
       config_hash_(f.config_hash),
       policy_version_(f.policy_version),
+      scripted_base_(f.action_base == "scripted"),
       obs_layout_(f.obs_layout) {
   if (f.obs_dim <= 0) Fail(source, "obs_dim " + std::to_string(f.obs_dim) + " must be positive");
   if (f.action_dim != 7)
@@ -162,14 +163,27 @@ void Policy::Head(const float* features, Eigen::Index n, float* mean) {
   m += head_b_;
 }
 
-void Policy::Act(const float* obs, const float* hidden_in, float* action, float* hidden_out) {
+void Policy::AddBase(const float* base, float* mean) const {
+  if (!base) {
+    if (scripted_base_)
+      throw std::invalid_argument(source_ + ": a residual policy (action_base \"scripted\") needs "
+                                  "the scripted controller's action as its base");
+    return;
+  }
+  for (int i = 0; i < action_dim_; ++i) mean[i] += base[i];
+}
+
+void Policy::Act(const float* obs, const float* hidden_in, float* action, float* hidden_out,
+                 const float* base) {
   Forward(obs, hidden_in, action, hidden_out);
+  AddBase(base, action);
   for (int i = 0; i < action_dim_; ++i) action[i] = std::clamp(action[i], -1.0f, 1.0f);
 }
 
 float Policy::Sample(const float* obs, const float* hidden_in, Rng& rng, float* action,
-                     float* hidden_out) {
+                     float* hidden_out, const float* base) {
   Forward(obs, hidden_in, sample_mean_.data(), hidden_out);
+  AddBase(base, sample_mean_.data());
   for (int i = 0; i < action_dim_; ++i) sample_noise_[i] = static_cast<float>(rng.Normal());
   return static_cast<float>(SampleClippedGaussian(sample_mean_.data(), log_std_.data(),
                                                   sample_noise_.data(), action_dim_, action));

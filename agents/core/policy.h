@@ -51,18 +51,23 @@ class Policy {
   const std::string& config_hash() const { return config_hash_; }
   std::int64_t policy_version() const { return policy_version_; }
   const std::vector<PolicyObsField>& obs_layout() const { return obs_layout_; }
+  // A residual policy (PolicyFile::action_base "scripted"): the caller passes the scripted
+  // controller's action as `base` to Act and Sample, and the Gaussian's mean is base + Forward.
+  bool scripted_base() const { return scripted_base_; }
 
   // Unclipped Gaussian mean for raw observation obs[obs_dim] and hidden_in[hidden_size]
   // (zeros at an episode start); writes mean[action_dim] and hidden_out[hidden_size].
   // hidden_out may alias hidden_in.
   virtual void Forward(const float* obs, const float* hidden_in, float* mean,
                        float* hidden_out) = 0;
-  // Deterministic deployment action: the mean clipped to [-1, 1].
-  void Act(const float* obs, const float* hidden_in, float* action, float* hidden_out);
-  // Stochastic action: clip(mean + exp(log_std) * N(0, 1), -1, 1) (SampleClippedGaussian);
-  // returns its log-probability, the one a transition stores.
+  // Deterministic deployment action: the mean (plus base[action_dim] when not null) clipped to
+  // [-1, 1]. A residual policy needs its base: throws std::invalid_argument without it.
+  void Act(const float* obs, const float* hidden_in, float* action, float* hidden_out,
+           const float* base = nullptr);
+  // Stochastic action: clip(mean (+ base) + exp(log_std) * N(0, 1), -1, 1)
+  // (SampleClippedGaussian); returns its log-probability, the one a transition stores.
   float Sample(const float* obs, const float* hidden_in, Rng& rng, float* action,
-               float* hidden_out);
+               float* hidden_out, const float* base = nullptr);
 
   const Eigen::VectorXf& log_std() const { return log_std_; }
 
@@ -84,6 +89,7 @@ class Policy {
   bool relu_ = false;
   std::string config_hash_;
   std::int64_t policy_version_ = 0;
+  bool scripted_base_ = false;
   std::vector<PolicyObsField> obs_layout_;
   Eigen::VectorXf obs_mean_, obs_std_;
   bool normalize_ = false;
@@ -95,6 +101,10 @@ class Policy {
   // Scratch: act_[0] normalised input, act_[i+1] output of encoder layer i.
   std::vector<Eigen::VectorXf> act_;
   std::vector<float> sample_mean_, sample_noise_;  // Sample's mean and noise
+
+ private:
+  // mean += base; a residual policy without a base is the caller's error.
+  void AddBase(const float* base, float* mean) const;
 };
 
 class MlpPolicy : public Policy {

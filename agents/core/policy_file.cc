@@ -88,6 +88,11 @@ PolicyFile ParsePolicyFile(std::string_view bytes, std::string_view source) {
   f.encoder_layers = Get<int>(h, "encoder_layers", source);
   f.config_hash = Get<std::string>(h, "config_hash", source);
   f.policy_version = Get<std::int64_t>(h, "policy_version", source);
+  if (h.contains("action_base")) {
+    f.action_base = Get<std::string>(h, "action_base", source);
+    if (f.action_base != "none" && f.action_base != "scripted")
+      Fail(source, "action_base '" + f.action_base + "' is neither \"none\" nor \"scripted\"");
+  }
   if (h.contains("obs_layout"))
     for (const auto& e : h.at("obs_layout"))
       f.obs_layout.push_back({Get<std::string>(e, "name", source), Get<int>(e, "dim", source)});
@@ -160,6 +165,8 @@ std::string SerializePolicyFile(const PolicyFile& f) {
   }
   h["config_hash"] = f.config_hash;
   h["policy_version"] = f.policy_version;
+  // Written only when set, so that a file of the paper's actor keeps the bytes it always had.
+  if (f.action_base != "none") h["action_base"] = f.action_base;
   h["tensors"] = json::array();
   std::uint64_t offset = 0;
   for (const auto& t : f.tensors) {

@@ -9,6 +9,7 @@
 //      "obs_layout": [{"name": "...", "dim": d}, ...]            (may be empty)
 //      "obs_normalization": null | {"mean": [O], "std": [O], "clip": c},
 //      "config_hash": "16 hex digits", "policy_version": n,
+//      "action_base": "scripted"                                  (optional; absent = "none")
 //      "tensors": [{"name": "...", "shape": [..], "offset": bytes from data start}, ...]}
 //   then the data section: raw float32 tensors, row-major, at their offsets, ending at the end
 //   of the last tensor;
@@ -56,6 +57,10 @@ struct PolicyFile {
   float obs_clip = 0.0f;             // normalised obs clipped to [-clip, clip]; 0: no clip
   std::string config_hash;
   std::int64_t policy_version = 0;
+  // What the actor's Gaussian mean is added to: "none" (the mean is the action, the paper's
+  // actor) or "scripted" (a residual policy: the mean is a correction to the scripted
+  // controller's action, agents/core/scripted_policy.h, computed by whoever runs the policy).
+  std::string action_base = "none";
   std::vector<PolicyTensor> tensors;
 
   // The tensor with this name; throws std::runtime_error naming it when absent.

@@ -396,6 +396,7 @@ void AgentNode::PublishTransition(const bus::TargetState& ts, double reward, boo
   tr.step = ts.step - 1;
   tr.obs = prev_obs_;
   for (std::size_t a = 0; a < kActionDim; ++a) tr.action[a] = static_cast<float>(action_[a]);
+  tr.base_action = base_action_;
   tr.log_prob = log_prob_;
   tr.reward = static_cast<float>(reward);
   tr.terminated = terminated;
@@ -520,12 +521,21 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
     log_prob_ = kNoLogProb;
   } else {
     std::array<float, kActionDim> a{};
+    // A residual policy corrects the scripted controller, which runs beside it with its memory.
+    base_action_ = {};
+    if (policy_->scripted_base()) {
+      scripted_memory_.Sync(episode_.seed, k);
+      const Action s = ScriptedAction(v, c.agent, c.reward, ScriptedConfig{}, &scripted_memory_);
+      for (std::size_t i = 0; i < kActionDim; ++i) base_action_[i] = static_cast<float>(s[i]);
+    }
+    const float* b = policy_->scripted_base() ? base_action_.data() : nullptr;
     if (sample_) {
       // The executed (clipped) action and its log-probability under the clipped Gaussian, the
       // convention the trainers evaluate (agents/core/policy.h, ClippedGaussianLogProb).
-      log_prob_ = policy_->Sample(obs_.data(), hidden_.data(), rng_, a.data(), hidden_.data());
+      log_prob_ =
+          policy_->Sample(obs_.data(), hidden_.data(), rng_, a.data(), hidden_.data(), b);
     } else {
-      policy_->Act(obs_.data(), hidden_.data(), a.data(), hidden_.data());
+      policy_->Act(obs_.data(), hidden_.data(), a.data(), hidden_.data(), b);
       log_prob_ = kNoLogProb;
     }
     for (std::size_t i = 0; i < kActionDim; ++i) action_[i] = a[i];

@@ -155,7 +155,8 @@ class AgentNode {
   AgentState state_{};
   DynamicsParams dyn_{};
   std::unique_ptr<world::RecordStream> ego_;
-  ScriptedMemory scripted_memory_;  // the scripted baseline's (system.policy: scripted)
+  // The scripted controller's (system.policy: scripted, or a residual policy's base).
+  ScriptedMemory scripted_memory_;
   world::OcclusionProcess occlusion_;                      // own camera
   std::array<world::PoseNoiseProcess, kMaxAgents> pose_noise_{};  // by agent (own and direct)
   std::array<std::array<Held, kMaxAgents>, 2> held_{};  // [path][agent]: noisy, clean
@@ -173,6 +174,7 @@ class AgentNode {
   world::LostTimers lost_s_{};
   std::int32_t last_step_ = -1;
   Action action_{}, prev_action_{};
+  std::array<float, kActionDim> base_action_{};  // a residual policy's base for action_
   // A mean action or the scripted baseline's has no log-probability to train on: the wire says
   // so with NaN, which datri-trainer rejects (idl/datri.idl, Transition.log_prob).
   static constexpr float kNoLogProb = std::numeric_limits<float>::quiet_NaN();

@@ -115,6 +115,7 @@ Transition MakeTransition(uint32_t i) {
   m.step = i;
   for (int k = 0; k < 48; ++k) m.obs.push_back(F(i, k));
   for (int k = 0; k < 7; ++k) m.action[k] = -1.0f + 0.25f * k;
+  for (int k = 0; k < 7; ++k) m.base_action[k] = 0.5f - 0.125f * k - 0.01f * i;
   m.log_prob = -3.5f - i;
   m.reward = 0.125f * i;
   m.terminated = (i % 3) == 0;

@@ -217,6 +217,24 @@ if(TARGET datri-eval)
       list(APPEND _ls_cases "fastdds_track smoke.yaml 175 ${_track_policy} ${_track_set}")
     endif()
   endif()
+  # A residual policy (trainer.scripted_base) of three agents with the nearest-mate block: every
+  # datri-agent runs the scripted controller beside the policy and adds its action to the mean, as
+  # the simulator does; one update of datri-train, in the paper world. DDS domains 178-179.
+  if(TARGET datri-train)
+    set(_res_policy ${CMAKE_CURRENT_BINARY_DIR}/residual_policy/final.policy)
+    set(_res_set "--set env.num_agents=3 --set env.observation.nearest_mate=true")
+    add_test(NAME integration_residual_policy
+             COMMAND $<TARGET_FILE:datri-train> --config ${PROJECT_SOURCE_DIR}/trainer/configs/noisy.yaml
+                     --set env.num_agents=3 --set env.observation.nearest_mate=true
+                     --set trainer.scripted_base=true --envs 8 --steps 64 --threads 1
+                     --torch-threads 1 -q --out ${CMAKE_CURRENT_BINARY_DIR}/residual_policy)
+    set_tests_properties(integration_residual_policy PROPERTIES LABELS integration TIMEOUT 300
+                         FIXTURES_SETUP residual_policy ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+    list(APPEND _ls_cases "inproc_residual smoke.yaml 178 ${_res_policy} --dds=inproc ${_res_set}")
+    if(DATRI_WITH_FASTDDS)
+      list(APPEND _ls_cases "fastdds_residual smoke.yaml 179 ${_res_policy} ${_res_set}")
+    endif()
+  endif()
   foreach(_case IN LISTS _ls_cases)
     separate_arguments(_c UNIX_COMMAND "${_case}")
     set(_flags)
@@ -233,6 +251,9 @@ if(TARGET datri-eval)
     set_tests_properties(integration_lockstep_${_name} PROPERTIES LABELS integration TIMEOUT 120)
     if(_name MATCHES "_track$")
       set_tests_properties(integration_lockstep_${_name} PROPERTIES FIXTURES_REQUIRED track_policy)
+    endif()
+    if(_name MATCHES "_residual$")
+      set_tests_properties(integration_lockstep_${_name} PROPERTIES FIXTURES_REQUIRED residual_policy)
     endif()
   endforeach()
 endif()

@@ -79,6 +79,17 @@ struct TrainConfig {
   // scripted expert never loses the target), the PPO surrogate pulls it toward the reward.
   double expert_coef = 0.0;         // [0, 1e6]
 
+  // --- residual policy (not in the paper) ---
+  // scripted_base: the actor's Gaussian mean is added to the scripted controller's action
+  // (VecEnv::ExpertActions; agents/core/scripted_policy.h), so the actor learns a correction to
+  // it (residual policy learning: Silver et al. 2018, arXiv:1812.06298; Johannink et al., ICRA
+  // 2019). With the head's small initial weights the untrained policy's mean action is the
+  // controller's: PPO starts from its behaviour instead of having to find a target that starts
+  // out of view by chance. The policy file records it (action_base "scripted") and every runtime
+  // that runs the policy adds the same controller's action. Imitation then regresses the
+  // correction toward zero, where it starts anyway.
+  bool scripted_base = false;
+
   // --- critic warm-up ---
   // The first critic_warmup_updates updates of a trainer process optimise only the critic (the
   // actor and its version's behaviour stay as they are). For starting from a policy trained
@@ -145,6 +156,7 @@ void VisitFields(C& c, V& v) {
   v("imitation_epochs", c.imitation_epochs, Range(1, 1000));
   v("imitation_expert_mix", c.imitation_expert_mix, Range(0.0, 1.0));
   v("expert_coef", c.expert_coef, Range(0.0, 1e6));
+  v("scripted_base", c.scripted_base);
   v("critic_warmup_updates", c.critic_warmup_updates, Range(0, 1e9));
   v("value_normalization", c.value_normalization);
   v("normalize_observations", c.normalize_observations);

@@ -16,7 +16,8 @@ namespace datri::trainer {
 namespace {
 
 // Step counts of the sequences; throws std::invalid_argument naming a malformed one.
-std::vector<int> CheckedLengths(const std::vector<AgentSequence>& seqs, int O, int S) {
+std::vector<int> CheckedLengths(const std::vector<AgentSequence>& seqs, int O, int S,
+                                bool with_base) {
   if (seqs.empty()) throw std::invalid_argument("UpdateFromSequences: no sequences");
   std::vector<int> len;
   for (std::size_t q = 0; q < seqs.size(); ++q) {
@@ -29,6 +30,9 @@ std::vector<int> CheckedLengths(const std::vector<AgentSequence>& seqs, int O, i
     if (n == 0) bad("empty");
     if (a.obs.size() != n * O) bad("obs size is not steps x obs_dim");
     if (a.actions.size() != n * kActionDim) bad("actions size is not steps x 7");
+    if (a.bases.size() != (with_base ? n * kActionDim : 0))
+      bad(with_base ? "bases size is not steps x 7 (a residual policy needs its base actions)"
+                    : "bases given, but the actor is not a residual policy");
     if (a.rewards.size() != n) bad("rewards size is not steps");
     if (a.states.size() != n * S) bad("states size is not steps x state_dim");
     if (!a.final_state.empty() && a.final_state.size() != static_cast<std::size_t>(S))
@@ -43,6 +47,7 @@ std::vector<int> CheckedLengths(const std::vector<AgentSequence>& seqs, int O, i
 struct Steps {
   std::int64_t total = 0;
   std::vector<float> obs, state, actions, log_probs, starts;
+  std::vector<float> base;         // a residual policy's base actions (else empty)
   std::vector<float> final_state;  // [Q*S] normalised s_T of each sequence
   std::vector<float> hidden;       // the recomputed input hidden state of each step
   std::vector<float> trainer_log_probs;  // log pi(a_t|o_t) of the current actor
@@ -74,6 +79,7 @@ void RecomputeActor(Learner& ln, const TrackLayout& layout, Steps& st) {
   for (int q = 0; q < Q; ++q) max_len = std::max(max_len, layout.length(q));
   std::vector<float> pad_obs(static_cast<std::size_t>(max_len) * Q * O, 0.0f);
   std::vector<float> pad_act(static_cast<std::size_t>(max_len) * Q * kActionDim, 0.0f);
+  std::vector<float> pad_base(st.base.empty() ? 0 : pad_act.size(), 0.0f);
   for (int q = 0; q < Q; ++q)
     for (int t = 0; t < layout.length(q); ++t) {
       const std::size_t i = static_cast<std::size_t>(layout.Index(q, t));
@@ -81,6 +87,9 @@ void RecomputeActor(Learner& ln, const TrackLayout& layout, Steps& st) {
       std::memcpy(&pad_obs[j * O], &st.obs[i * O], sizeof(float) * O);
       std::memcpy(&pad_act[j * kActionDim], &st.actions[i * kActionDim],
                   sizeof(float) * kActionDim);
+      if (!st.base.empty())
+        std::memcpy(&pad_base[j * kActionDim], &st.base[i * kActionDim],
+                    sizeof(float) * kActionDim);
     }
   st.hidden.assign(static_cast<std::size_t>(st.total) * H, 0.0f);
   st.trainer_log_probs.assign(static_cast<std::size_t>(st.total), 0.0f);
@@ -97,7 +106,9 @@ void RecomputeActor(Learner& ln, const TrackLayout& layout, Steps& st) {
                       hc.data_ptr<float>() + static_cast<std::size_t>(q) * H, sizeof(float) * H);
     }
     torch::Tensor h_new;
-    const torch::Tensor mean = ln.actor->Step(o_t, h, &h_new).to(torch::kCPU);
+    torch::Tensor mean = ln.actor->Step(o_t, h, &h_new).to(torch::kCPU);
+    if (!pad_base.empty())
+      mean = mean + torch::from_blob(&pad_base[row0 * kActionDim], {Q, kActionDim});
     const torch::Tensor a_t = torch::from_blob(&pad_act[row0 * kActionDim], {Q, kActionDim});
     const torch::Tensor lp = ActionLogProb(a_t, mean, log_std).contiguous();
     for (int q = 0; q < Q; ++q)
@@ -118,6 +129,7 @@ Steps GatherSteps(Learner& ln, const std::vector<AgentSequence>& seqs, const Tra
     const std::size_t i = static_cast<std::size_t>(layout.Index(q, 0));
     ln.NormalizeObservations(a.obs.data(), &st.obs[i * ln.O], layout.length(q));
     st.actions.insert(st.actions.end(), a.actions.begin(), a.actions.end());
+    st.base.insert(st.base.end(), a.bases.begin(), a.bases.end());
     st.log_probs.insert(st.log_probs.end(), a.log_probs.begin(), a.log_probs.end());
     st.starts.resize(st.starts.size() + a.log_probs.size(), 0.0f);
     st.starts[i] = 1.0f;  // hidden states are recomputed from zero at each sequence's start
@@ -213,7 +225,7 @@ std::vector<SequenceTargets> PerSequence(const TrackLayout& layout, const Steps&
 UpdateStats UpdateFromSequences(Learner& ln, const std::vector<AgentSequence>& seqs,
                                 std::vector<SequenceTargets>* targets) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<int> lengths = CheckedLengths(seqs, ln.O, ln.S);
+  const std::vector<int> lengths = CheckedLengths(seqs, ln.O, ln.S, ln.cfg.scripted_base);
   const TrackLayout layout = TrackLayout::Concatenated(lengths);
   std::int64_t total = 0;
   for (int n : lengths) total += n;
@@ -242,6 +254,7 @@ UpdateStats UpdateFromSequences(Learner& ln, const std::vector<AgentSequence>& s
     s.returns = tg.returns.data();
     s.values = tg.values.data();
     s.hidden = steps.hidden.data();
+    s.base = steps.base.empty() ? nullptr : steps.base.data();
     const int L = ln.cfg.sequence_length;
     batch = GatherChunks(layout, TrackChunks(layout, L), L, s);
   }

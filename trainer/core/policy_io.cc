@@ -47,6 +47,7 @@ agents::PolicyFile MakePolicyFile(const Learner& ln) {
   }
   f.config_hash = TrainConfigHash(cfg);
   f.policy_version = ln.updates;
+  f.action_base = cfg.scripted_base ? "scripted" : "none";
   for (const auto& [name, p] : NamedActorTensors(*ln.actor.ptr())) {
     agents::PolicyTensor t;
     t.name = name;
@@ -68,6 +69,9 @@ void LoadActor(Learner& ln, const agents::PolicyFile& f) {
   if (f.hidden_size != ln.H) fail("hidden_size differs from the trainer's");
   if (f.encoder_layers != static_cast<int>(ln.actor->encoder.size()))
     fail("encoder_layers differs from the trainer's");
+  if ((f.action_base == "scripted") != cfg.scripted_base)
+    fail("action_base \"" + f.action_base + "\" differs from the trainer's (trainer.scripted_base " +
+         (cfg.scripted_base ? "true" : "false") + ")");
   torch::NoGradGuard guard;
   for (const auto& [name, dst] : NamedActorTensors(*ln.actor)) {
     const agents::PolicyTensor& src = f.Tensor(name);
@@ -122,6 +126,7 @@ TrainConfig ConfigForPolicy(TrainConfig c, const agents::PolicyFile& f) {
     c.mlp_layers = f.encoder_layers;
     c.mlp_width = width;
   }
+  c.scripted_base = f.action_base == "scripted";
   c.normalize_observations = !f.obs_mean.empty();
   if (c.normalize_observations) c.obs_clip = f.obs_clip > 0.0f ? f.obs_clip : 1e6;
   return c;

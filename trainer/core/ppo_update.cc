@@ -26,7 +26,7 @@ torch::Tensor View(const std::vector<float>& v, std::vector<int64_t> sizes) {
 
 // The batch's fields as tensors on the learner's device; ret and val_old in the critic's units.
 struct BatchTensors {
-  torch::Tensor obs, state, act, logp_old, start, adv, ret, val_old, h0, mask, expert;
+  torch::Tensor obs, state, act, logp_old, start, adv, ret, val_old, h0, mask, expert, base;
 };
 
 BatchTensors ToTensors(const Learner& ln, const ChunkBatch& b) {
@@ -40,6 +40,7 @@ BatchTensors ToTensors(const Learner& ln, const ChunkBatch& b) {
   t.start = View(b.starts, {L, K}).to(d);
   t.adv = View(b.advantages, {L, K}).to(d);
   if (!b.expert.empty()) t.expert = View(b.expert, {L, K, b.action_dim}).to(d);
+  if (!b.base.empty()) t.base = View(b.base, {L, K, b.action_dim}).to(d);
   if (b.masked) t.mask = View(b.mask, {L, K}).to(d);
   torch::Tensor ret = View(b.returns, {L, K});
   torch::Tensor val_old = View(b.values, {L, K});
@@ -120,9 +121,9 @@ void ActorStep(Learner& ln, const BatchTensors& b, const torch::Tensor& idx, boo
     sums.entropy += entropy.item<double>();
     return;
   }
-  const torch::Tensor mean = ln.actor->Sequence(b.obs.index_select(1, idx),
-                                                b.start.index_select(1, idx),
-                                                b.h0.index_select(0, idx));
+  torch::Tensor mean = ln.actor->Sequence(b.obs.index_select(1, idx),
+                                          b.start.index_select(1, idx), b.h0.index_select(0, idx));
+  if (b.base.defined()) mean = mean + b.base.index_select(1, idx);  // a residual policy
   const torch::Tensor mask = Select(b.mask, idx);
   if (imitate) {
     const torch::Tensor bc = MaskedMean(ImitationError(mean, b.act.index_select(1, idx)), mask);

@@ -32,7 +32,7 @@ RolloutCollector::RolloutCollector(Learner& learner, VecEnv& env) : ln_(learner)
   env_trunc_.assign(static_cast<std::size_t>(N_), 0);
   env_episode_.assign(static_cast<std::size_t>(N_), EpisodeInfo{});
   env_actions_.assign(B * kActionDim, 0.0f);
-  buf_.Allocate(T_, B_, ln_.O, ln_.S, ln_.H, c.expert_coef > 0.0);
+  buf_.Allocate(T_, B_, ln_.O, ln_.S, ln_.H, c.expert_coef > 0.0, c.scripted_base);
   Reset(c.seed);
   if (c.imitation_updates > 0) {
     expert_actions_.assign(B * kActionDim, 0.0f);
@@ -42,6 +42,10 @@ RolloutCollector::RolloutCollector(Learner& learner, VecEnv& env) : ln_(learner)
                             " needs an environment with an expert (VecEnv::ExpertActions); "
                             "this one has none, use 0");
   }
+  if (c.scripted_base && !env_.ExpertActions(buf_.base.data()))
+    throw ConfigError("trainer.scripted_base",
+                      "true needs an environment with a scripted controller "
+                      "(VecEnv::ExpertActions); this one has none, use false");
   if (c.expert_coef > 0.0 && !env_.ExpertActions(buf_.expert.data()))
     throw ConfigError("trainer.expert_coef",
                       "value " + std::to_string(c.expert_coef) +
@@ -97,7 +101,15 @@ void RolloutCollector::ChooseActions(int t, double expert_prob) {
   const torch::Tensor obs_t = torch::from_blob(&buf_.obs[row0 * O], {B_, O}).to(ln_.device);
   const torch::Tensor h_t = torch::from_blob(cur_h.data(), {B_, H}).to(ln_.device);
   torch::Tensor h_new;
-  const torch::Tensor mean = ln_.actor->Step(obs_t, h_t, &h_new).to(torch::kCPU).contiguous();
+  torch::Tensor mean = ln_.actor->Step(obs_t, h_t, &h_new).to(torch::kCPU);
+  // The scripted controller acts once per step (its memory follows the steps): its action is
+  // the residual policy's base and, with an expert term, the term's target too.
+  float* base = buf_.base.empty() ? nullptr : &buf_.base[row0 * kActionDim];
+  if (base) {
+    env_.ExpertActions(base);
+    mean = mean + torch::from_blob(base, {B_, kActionDim});
+  }
+  mean = mean.contiguous();
   const torch::Tensor noise = torch::randn({B_, kActionDim}, ln_.gen);
   // The deployed agents' sampling (agents/core/policy.h): the clipped action is executed and
   // stored, with its log-probability under the clipped Gaussian.
@@ -120,7 +132,9 @@ void RolloutCollector::ChooseActions(int t, double expert_prob) {
   if (expert_prob >= 0.0) {
     ChooseImitationActions(mean, expert_prob, t);
   } else if (!buf_.expert.empty()) {
-    env_.ExpertActions(&buf_.expert[row0 * kActionDim]);
+    float* expert = &buf_.expert[row0 * kActionDim];
+    if (base) std::copy_n(base, B_ * kActionDim, expert);
+    else env_.ExpertActions(expert);
   }
 }
 
@@ -128,7 +142,12 @@ void RolloutCollector::ChooseActions(int t, double expert_prob) {
 // with probability expert_prob or the actor's (clipped) mean.
 void RolloutCollector::ChooseImitationActions(const torch::Tensor& mean, double expert_prob,
                                               int t) {
-  env_.ExpertActions(expert_actions_.data());
+  // The controller acts once per step: a residual policy's base is its action of this step.
+  if (!buf_.base.empty())
+    std::copy_n(&buf_.base[static_cast<std::size_t>(t) * B_ * kActionDim], B_ * kActionDim,
+                expert_actions_.begin());
+  else
+    env_.ExpertActions(expert_actions_.data());
   std::memcpy(&buf_.actions[static_cast<std::size_t>(t) * B_ * kActionDim],
               expert_actions_.data(), sizeof(float) * B_ * kActionDim);
   const torch::Tensor m = mean.contiguous();

@@ -5,7 +5,7 @@
 namespace datri::trainer {
 
 void RolloutBuffer::Allocate(int steps, int rows, int obs_dim, int state_dim, int hidden_dim,
-                             bool with_expert) {
+                             bool with_expert, bool with_base) {
   T = steps;
   B = rows;
   O = obs_dim;
@@ -23,6 +23,7 @@ void RolloutBuffer::Allocate(int steps, int rows, int obs_dim, int state_dim, in
   hidden.assign(n * H, 0.0f);
   last_values.assign(static_cast<std::size_t>(B), 0.0f);
   expert.assign(with_expert ? n * kActionDim : 0, 0.0f);
+  base.assign(with_base ? n * kActionDim : 0, 0.0f);
 }
 
 ChunkBatch RolloutBuffer::Chunks(int L, bool with_expert) const {
@@ -41,6 +42,7 @@ ChunkBatch RolloutBuffer::Chunks(int L, bool with_expert) const {
   s.values = values.data();
   s.hidden = hidden.data();
   s.expert = with_expert && !expert.empty() ? expert.data() : nullptr;
+  s.base = base.empty() ? nullptr : base.data();
   return GatherChunks(TrackLayout::Interleaved(T, B), RolloutChunks(T, B, L), L, s);
 }
 

@@ -11,8 +11,8 @@ namespace datri::trainer {
 
 struct RolloutBuffer {
   // Sizes every array for T steps of B rows (obs O, state S, hidden H, expert targets when
-  // with_expert).
-  void Allocate(int T, int B, int O, int S, int H, bool with_expert);
+  // with_expert, the residual policy's base actions when with_base).
+  void Allocate(int T, int B, int O, int S, int H, bool with_expert, bool with_base = false);
   // The rollout as chunks of L steps, chunk k * B + b; the expert's actions go along when
   // with_expert (the expert term), not when the actions themselves are the targets.
   ChunkBatch Chunks(int L, bool with_expert) const;
@@ -28,6 +28,7 @@ struct RolloutBuffer {
   std::vector<float> last_values;        // [B] V(s_T) after the last step
   std::vector<float> advantages, returns;
   std::vector<float> expert;             // [T*B*7] the expert term's targets (or empty)
+  std::vector<float> base;               // [T*B*7] scripted_base: the mean's offset (or empty)
 };
 
 }  // namespace datri::trainer

@@ -72,6 +72,7 @@ ChunkBatch GatherChunks(const TrackLayout& layout, const std::vector<ChunkRef>& 
     v->assign(entries, 0.0f);
   if (b.masked) b.mask.assign(entries, 0.0f);
   if (s.expert) b.expert.assign(entries * s.action_dim, 0.0f);
+  if (s.base) b.base.assign(entries * s.action_dim, 0.0f);
   b.h0.assign(static_cast<std::size_t>(b.chunks) * s.hidden_dim, 0.0f);
   for (int c = 0; c < b.chunks; ++c) {
     const ChunkRef& ref = chunks[static_cast<std::size_t>(c)];
@@ -85,6 +86,7 @@ ChunkBatch GatherChunks(const TrackLayout& layout, const std::vector<ChunkRef>& 
       CopyStep(s.state, s.state_dim, i, b.state, j);
       CopyStep(s.actions, s.action_dim, i, b.actions, j);
       CopyStep(s.expert, s.action_dim, i, b.expert, j);
+      CopyStep(s.base, s.action_dim, i, b.base, j);
       CopyStep(s.log_probs, 1, i, b.log_probs, j);
       CopyStep(s.starts, 1, i, b.starts, j);
       CopyStep(s.advantages, 1, i, b.advantages, j);

@@ -57,6 +57,7 @@ struct StepArrays {
   const float* advantages = nullptr, *returns = nullptr, *values = nullptr;  // [steps]
   const float* hidden = nullptr;     // the actor's input hidden state of each step [steps * H]
   const float* expert = nullptr;     // expert actions [steps * action_dim] or null
+  const float* base = nullptr;       // residual policy: the mean's offset [steps * action_dim]
 };
 
 // Chunks [L, K, ...] gathered from StepArrays; padded entries (past a track's end) are zero and
@@ -70,6 +71,7 @@ struct ChunkBatch {
   std::vector<float> mask;    // [L * K] 1 valid, 0 padding (empty when !masked)
   std::vector<float> h0;      // [K * H] hidden state at each chunk's first step
   std::vector<float> expert;  // [L * K * action_dim] or empty
+  std::vector<float> base;    // [L * K * action_dim] or empty
 };
 
 ChunkBatch GatherChunks(const TrackLayout& layout, const std::vector<ChunkRef>& chunks,

@@ -31,6 +31,9 @@ namespace datri::trainer {
 struct AgentSequence {
   std::vector<float> obs;           // [T*O] raw observations (the actor normalises inside)
   std::vector<float> actions;       // [T*7] the actions as executed, in [-1, 1]
+  // [T*7] a residual policy's (TrainConfig::scripted_base) base actions, which the behaviour
+  // policy's mean was added to; empty for the paper's actor.
+  std::vector<float> bases;
   std::vector<float> log_probs;     // [T]   behaviour log-probability of each action [nats]
                                     //       (agents::ClippedGaussianLogProb, policy.h)
   std::vector<float> rewards;       // [T]

@@ -80,6 +80,7 @@ TrainerNode::TrainerNode(const runtime::Scenario& scenario, const TrainerNodeOpt
   for (const auto& b : agents::ObservationLayout(n_, sc_.env.observation))
     spec.obs_layout.push_back({b.name, b.dim});
   trainer_ = std::make_unique<Trainer>(cfg, spec);
+  residual_ = cfg.scripted_base;
   if (!init.empty()) {
     if (opt_.from_scratch) {
       // Fresh weights, but the observation statistics the agents hold.
@@ -129,6 +130,9 @@ bool TrainerNode::Check(const bus::Transition& t, std::int64_t now_ns) {
   else if (std::any_of(t.action.begin(), t.action.end(),
                        [](float a) { return !(std::abs(a) <= 1.0f + 1e-6f); }))
     refuse(RejectReason::kActionRange, "action outside [-1, 1]");
+  else if (std::any_of(t.base_action.begin(), t.base_action.end(),
+                       [](float a) { return !(std::abs(a) <= 1.0f + 1e-6f); }))
+    refuse(RejectReason::kActionRange, "base action outside [-1, 1]");
   else if (!runtime::PlausibleStamp(sc_, t.header.gen_time_ns, now_ns))
     refuse(RejectReason::kFutureStamp, "generation stamp in the future");
   if (!why) return true;
@@ -165,6 +169,7 @@ bool TrainerNode::ToSequence(std::vector<bus::Transition>& steps, AgentSequence*
   for (const auto& t : steps) {
     s.obs.insert(s.obs.end(), t.obs.begin(), t.obs.end());
     s.actions.insert(s.actions.end(), t.action.begin(), t.action.end());
+    if (residual_) s.bases.insert(s.bases.end(), t.base_action.begin(), t.base_action.end());
     s.log_probs.push_back(t.log_prob);
     s.rewards.push_back(t.reward);
     s.states.insert(s.states.end(), t.global_state.begin(), t.global_state.begin() + S);

@@ -88,6 +88,7 @@ class TrainerNode {
   const runtime::Scenario& sc_;
   TrainerNodeOptions opt_;
   int n_ = 0, obs_dim_ = 0, state_dim_ = 0;
+  bool residual_ = false;  // a residual policy: sequences carry the transitions' base actions
   std::unique_ptr<Trainer> trainer_;
   std::map<std::pair<std::uint32_t, std::uint32_t>, Open> open_;  // (episode, agent)
   std::vector<AgentSequence> ready_;

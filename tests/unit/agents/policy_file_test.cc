@@ -105,6 +105,48 @@ TEST(PolicyFile, RoundTripAndGruForwardMatchesScalarReference) {
   }
 }
 
+// A residual policy's mean is the scripted base plus the network's output, for acting and for
+// sampling (whose log-probability is then the clipped Gaussian's around that sum); without a base
+// it refuses to act. The paper's actor keeps the header it always had.
+TEST(PolicyFile, ResidualPolicyAddsItsBaseAndRefusesToActWithoutIt) {
+  PolicyFile f = SmallGru(5);
+  EXPECT_EQ(SerializePolicyFile(f).find("action_base"), std::string::npos);
+  f.action_base = "scripted";
+  const PolicyFile back = ParsePolicyFile(SerializePolicyFile(f));
+  EXPECT_EQ(back.action_base, "scripted");
+  auto p = Policy::FromFile(back, "mem");
+  ASSERT_TRUE(p->scripted_base());
+  EXPECT_FALSE(Policy::FromFile(SmallGru(5), "mem")->scripted_base());
+  Rng rng(11);
+  for (int k = 0; k < 30; ++k) {
+    float obs[3], h[2], base[7], act[7], h2[2];
+    double rm[7], rh[2];
+    for (float& o : obs) o = static_cast<float>(rng.Uniform(-4, 4));
+    for (float& v : h) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (float& b : base) b = static_cast<float>(rng.Uniform(-1, 1));
+    Reference(f, obs, h, rm, rh);
+    p->Act(obs, h, act, h2, base);
+    for (int a = 0; a < 7; ++a)
+      EXPECT_NEAR(act[a], std::clamp(rm[a] + base[a], -1.0, 1.0), 1e-5);
+    Rng a_rng(k), b_rng(k);
+    float sampled[7];
+    const float lp = p->Sample(obs, h, a_rng, sampled, h2, base);
+    float noise[7], mean[7];
+    for (int a = 0; a < 7; ++a) {
+      noise[a] = static_cast<float>(b_rng.Normal());
+      mean[a] = static_cast<float>(rm[a] + base[a]);
+    }
+    float expect[7];
+    const double expect_lp = SampleClippedGaussian(mean, p->log_std().data(), noise, 7, expect);
+    for (int a = 0; a < 7; ++a) EXPECT_NEAR(sampled[a], expect[a], 1e-5);
+    EXPECT_NEAR(lp, expect_lp, 1e-3);
+  }
+  float obs[3] = {0, 0, 0}, h[2] = {0, 0}, act[7], h2[2];
+  EXPECT_THROW(p->Act(obs, h, act, h2), std::invalid_argument);
+  f.action_base = "pid";
+  EXPECT_THROW(ParsePolicyFile(SerializePolicyFile(f), "x.pol"), std::runtime_error);
+}
+
 // `body` with the format-2 trailer: its CRC-32, little-endian.
 std::string Seal(std::string body) {
   const std::uint32_t crc = Crc32(body);

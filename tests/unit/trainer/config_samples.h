@@ -46,6 +46,7 @@ inline TrainConfig NonDefaultTrainConfig() {
   c.imitation_epochs = 3;
   c.imitation_expert_mix = 0.8;
   c.expert_coef = 0.1;
+  c.scripted_base = true;
   c.critic_warmup_updates = 5;
   c.value_normalization = false;
   c.normalize_observations = false;

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "agents/core/base/rng.h"
 #include "agents/core/policy.h"
@@ -46,14 +48,19 @@ TrainConfig SmallConfig() {
 // Policy::Sample returns, the executed (clipped) action with its log-probability (the agent
 // node stores exactly these; agents/core/policy.h defines the convention, which
 // action_distribution_test checks against the sampled distribution).
+// A residual policy's agent also records the base action each mean was added to (random here).
 AgentSequence Rollout(agents::Policy& policy, int steps, Rng& rng) {
   AgentSequence s;
   std::vector<float> h(static_cast<std::size_t>(policy.hidden_size()), 0.0f);
   for (int t = 0; t < steps; ++t) {
     std::array<float, kObs> o{};
     for (auto& x : o) x = static_cast<float>(rng.Normal(0.5, 2.0));
-    std::array<float, 7> a{};
-    const float lp = policy.Sample(o.data(), h.data(), rng, a.data(), h.data());
+    std::array<float, 7> a{}, base{};
+    if (policy.scripted_base())
+      for (auto& b : base) b = static_cast<float>(rng.Uniform(-1.0, 1.0));
+    const float lp = policy.Sample(o.data(), h.data(), rng, a.data(), h.data(),
+                                   policy.scripted_base() ? base.data() : nullptr);
+    if (policy.scripted_base()) s.bases.insert(s.bases.end(), base.begin(), base.end());
     s.obs.insert(s.obs.end(), o.begin(), o.end());
     s.actions.insert(s.actions.end(), a.begin(), a.end());
     s.log_probs.push_back(lp);
@@ -69,6 +76,37 @@ agents::PolicyFile WithObsStats(agents::PolicyFile f) {
   f.obs_std = {1.5f, 2.0f, 0.7f, 3.0f, 1.1f};
   f.obs_clip = 10.0f;
   return f;
+}
+
+// A residual policy: the trainer adds each transition's base action to the recomputed mean, so
+// the deployed actor's log-probabilities are reproduced; with the bases zeroed they are not, and
+// sequences without bases are refused by name.
+TEST(OnlineUpdate, ResidualPolicyLogProbsUseTheTransitionsBaseActions) {
+  TrainConfig c = SmallConfig();
+  c.scripted_base = true;
+  Trainer trainer(c, SmallSpec());
+  const agents::PolicyFile file = trainer.MakePolicyFile();
+  EXPECT_EQ(file.action_base, "scripted");
+  auto policy = agents::Policy::FromFile(file, "test");
+  Rng rng(8);
+  std::vector<AgentSequence> seqs;
+  for (int len : {9, 5, 12}) seqs.push_back(Rollout(*policy, len, rng));
+  Trainer probe(c, SmallSpec());
+  probe.LoadActor(file);
+  std::vector<AgentSequence> zeroed = seqs;
+  for (auto& q : zeroed) std::fill(q.bases.begin(), q.bases.end(), 0.0f);
+  EXPECT_GT(probe.UpdateFromSequences(zeroed).sequence_max_abs_log_ratio, 1e-2);
+  std::vector<AgentSequence> missing = seqs;
+  missing[1].bases.clear();
+  try {
+    probe.UpdateFromSequences(missing);
+    ADD_FAILURE() << "sequences without base actions were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bases size"), std::string::npos) << e.what();
+  }
+  const UpdateStats st = trainer.UpdateFromSequences(seqs);
+  EXPECT_LT(st.sequence_max_abs_log_ratio, 1e-4);
+  EXPECT_LT(st.initial_max_abs_log_ratio, 1e-4);
 }
 
 TEST(OnlineUpdate, RecomputedLogProbsMatchTheDeployedActor) {

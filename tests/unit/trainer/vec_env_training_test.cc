@@ -4,12 +4,16 @@
 // Also checks that the trainer drives the env's curriculum through SetGlobalStep in vector steps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include <unistd.h>
 
+#include "trainer/core/env/evaluate.h"
 #include "trainer/core/env/vec_env.h"
+#include "trainer/core/policy_writer.h"
 #include "trainer/core/trainer.h"
 #include "trainer/tools/train_run.h"
 
@@ -113,6 +117,52 @@ TEST(VecEnvTraining, ResumeFromACheckpointReproducesTheUninterruptedRun) {
   EXPECT_EQ(b4.policy_loss, a4.policy_loss);
   EXPECT_EQ(b.ActorParameters(), a.ActorParameters());
   EXPECT_EQ(b.CriticParameters(), a.CriticParameters());
+  std::remove(path.c_str());
+}
+
+// A residual policy (trainer.scripted_base): the update's forward over sequence chunks adds the
+// same scripted actions the rollout did (before the first step its log-probabilities are the
+// rollout's; without the base they differ by the base's shift), the policy file says so, and a
+// residual policy whose head is zero acts exactly as the scripted controller in an evaluation.
+TEST(VecEnvTraining, ResidualPolicyKeepsItsLogProbsAndStartsAsTheScriptedController) {
+  world::EnvConfig ec;
+  ec.episode_s = 2.0;
+  TrainConfig tc = FastTrainer();
+  tc.scripted_base = true;
+  tc.num_epochs = 1;
+  tc.num_minibatches = 1;
+  VectorEnv env(ec, 4, 1);
+  Trainer t(tc, env);
+  for (int u = 0; u < 3; ++u) {
+    const UpdateStats s = t.RunUpdate();
+    EXPECT_LT(s.initial_max_abs_log_ratio, 1e-5) << "update " << u;
+  }
+  agents::PolicyFile f = t.MakePolicyFile();
+  EXPECT_EQ(f.action_base, "scripted");
+  agents::PolicyFile plain = f;
+  plain.action_base = "none";
+  EXPECT_THROW(t.LoadActor(plain), std::runtime_error);
+  for (auto& tensor : f.tensors)
+    if (tensor.name.rfind("head.", 0) == 0) std::fill(tensor.data.begin(), tensor.data.end(), 0.0f);
+  const std::string path =
+      ::testing::TempDir() + "datri_residual_" + std::to_string(::getpid()) + ".policy";
+  WritePolicyFile(f, path);
+
+  EvalOptions opt;
+  opt.episodes = 8;
+  opt.seed = 4;
+  VectorEnv env_a(ec, 4, 1), env_b(ec, 4, 1);
+  FileEvalPolicy residual(path, env_a);
+  ScriptedEvalPolicy scripted;
+  const EvalResult a = Evaluate(env_a, residual, opt);
+  const EvalResult b = Evaluate(env_b, scripted, opt);
+  ASSERT_EQ(a.episodes.episodes().size(), b.episodes.episodes().size());
+  EXPECT_EQ(a.steps, b.steps);
+  for (std::size_t i = 0; i < a.episodes.episodes().size(); ++i) {
+    EXPECT_EQ(a.episodes.episodes()[i].tri_valid_pct, b.episodes.episodes()[i].tri_valid_pct);
+    const double ta = a.mean_sqrt_trace[i], tb = b.mean_sqrt_trace[i];
+    EXPECT_TRUE(ta == tb || (std::isnan(ta) && std::isnan(tb))) << ta << " " << tb;
+  }
   std::remove(path.c_str());
 }
 

@@ -27,19 +27,23 @@ FileEvalPolicy::FileEvalPolicy(const std::string& path, const VectorEnv& env)
   hidden_.assign(static_cast<std::size_t>(env.num_envs()) * env.num_agents() *
                      std::max(1, policy_->hidden_size()),
                  0.0f);
+  if (policy_->scripted_base())
+    base_.assign(static_cast<std::size_t>(env.num_envs()) * env.num_agents() * kActionDim, 0.0f);
 }
 
 void FileEvalPolicy::Act(const VectorEnv& env, const float* obs,
                          const std::uint8_t* episode_start, float* actions) {
   const int n = env.num_envs(), c = env.num_agents(), o = env.obs_dim();
   const int h = std::max(1, policy_->hidden_size());
+  if (!base_.empty()) env.ScriptedActions(agents::ScriptedConfig{}, base_.data());
   for (int e = 0; e < n; ++e)
     for (int i = 0; i < c; ++i) {
       const std::size_t row = static_cast<std::size_t>(e) * c + i;
       float* hid = hidden_.data() + row * h;
       if (episode_start[e])
         for (int k = 0; k < h; ++k) hid[k] = 0.0f;
-      policy_->Act(obs + row * o, hid, actions + row * kActionDim, hid);
+      policy_->Act(obs + row * o, hid, actions + row * kActionDim, hid,
+                   base_.empty() ? nullptr : base_.data() + row * kActionDim);
     }
 }
 

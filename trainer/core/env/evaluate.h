@@ -51,6 +51,7 @@ class FileEvalPolicy final : public EvalPolicy {
   std::string name_;
   std::unique_ptr<agents::Policy> policy_;
   std::vector<float> hidden_;
+  std::vector<float> base_;  // a residual policy: the scripted controller's actions of the step
 };
 
 std::unique_ptr<EvalPolicy> MakeEvalPolicy(const std::string& spec, const VectorEnv& env);
