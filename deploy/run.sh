@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main command on a fresh Debian 12 machine: install dependencies, build, then run the default
 # scenario deploy/scenarios/default.yaml with datri-launch (2 agents, emulated channel at the
-# project defaults, the shipped policy trainer/policies/paper_noisy.policy fine-tuned online),
-# print the metrics table and where the report and its figures are.
+# project defaults, the shipped residual policy trainer/policies/paper_noisy_residual.policy
+# fine-tuned online), print the metrics table and where the report and its figures are.
 # Extra arguments go to datri-launch (e.g. --dds cyclonedds, --set system.episodes=5).
 set -euo pipefail
 # -h/--help: this header; missing arguments: the header on stderr, exit 2.
