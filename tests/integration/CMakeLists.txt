@@ -161,6 +161,15 @@ if(TARGET datri-trainer)
     set_tests_properties(integration_finetune PROPERTIES LABELS integration TIMEOUT 120
                          ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endif()
+  if(DATRI_WITH_FASTDDS AND EXISTS ${PROJECT_SOURCE_DIR}/trainer/policies/paper_noisy_residual.policy)
+    # The same with the shipped residual policy in its world and layout. DDS domain 180.
+    add_test(NAME integration_finetune_residual COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/finetune_test.sh
+             ${_launch} ${_sc}/smoke_training.yaml 180
+             --set system.policy=${PROJECT_SOURCE_DIR}/trainer/policies/paper_noisy_residual.policy
+             --set env.world=paper --set env.observation.nearest_mate=true)
+    set_tests_properties(integration_finetune_residual PROPERTIES LABELS integration TIMEOUT 120
+                         ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endif()
   if(DATRI_WITH_CYCLONEDDS)
     add_test(NAME integration_online_training_cyclonedds COMMAND ${_ot} ${_launch}
              $<TARGET_FILE:datri-trainer> ${_sc}/smoke_cyclonedds.yaml 149)

@@ -2,7 +2,9 @@
 # Online fine-tuning of the shipped policy (deploy/scenarios/smoke_training.yaml): datri-trainer
 # reads system.trainer_config, starts from the policy's version with critic-only updates (the
 # policy file carries no critic), then updates the actor.
-#   finetune_test.sh <launcher> <scenario> <domain>
+#   finetune_test.sh <launcher> <scenario> <domain> [launcher flags...]
+# (e.g. --set system.policy=...: a residual policy, whose agents' log-probabilities the trainer
+# reproduces only by adding each transition's base action).
 # Checks: launcher exit 0; the trainer config was read; versions continue from the policy file's
 # one by one; the first 2 updates are critic-only with KL 0 and the actor unchanged (the agents'
 # log-probabilities under those versions equal the trainer's, |dlogp| < 1e-3), the later ones are
@@ -13,12 +15,13 @@ usage() { sed -n '2,/^[^#]/{/^#/{s/^# \{0,1\}//;p}}' "$0"; }
 case "${1:-}" in -h | --help) usage; exit 0 ;; esac
 [[ $# -ge 3 ]] || { usage >&2; exit 2; }
 launcher=$1 scenario=$2 domain=$3
+shift 3
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 cd "$root"
 "$launcher" --config "$scenario" --set "system.output=$out/run" --set "system.domain_id=$domain" \
-  --set system.episodes=4 >"$out/log" 2>&1
+  --set system.episodes=4 "$@" >"$out/log" 2>&1
 rc=$?
 grep -E "datri-trainer\] \[info\] (update|trainer config|the first)" "$out/log"
 [[ $rc -eq 0 ]] || { echo "FAIL: launcher exit $rc"; tail -40 "$out/log"; exit 1; }
