@@ -5,7 +5,8 @@
 # 20 critic-only updates (the actor starts as the controller, the critic from nothing), then PPO
 # with a small fixed action noise (std 0.1: the controller's gains leave little room; a wider or
 # growing noise, with the entropy bonus, drifted the mean away from it) and a low learning rate.
-# For C = 3 or 4: --set env.num_agents=3.
+# For C = 3 or 4: --set env.num_agents=3. trainer/policies/paper_noisy_residual.policy was trained
+# with --set trainer.expert_coef=0.1 (an expert term toward the controller's action) --seed 2.
 env:
   reward:
     path: perception
