@@ -56,21 +56,41 @@ std::function<int()> InProcess(const runtime::Scenario& sc, Args... args) {
   };
 }
 
+// Since when every writer of what the trace reads has been matched (reset when one is lost
+// again), and when this process last announced itself ready; max(): not yet.
+struct ReadyState {
+  Clock::time_point matched_since = Clock::time_point::max();
+  Clock::time_point last = Clock::time_point::max();
+};
+
+// How long every writer must have stayed matched before the announcement. A matched reader is
+// not yet a reader in sync: Cyclone DDS drops data that reaches a reader before the writer's
+// first heartbeat (ros2/rmw_cyclonedds#367), and in lockstep the first steps follow the
+// announcement within milliseconds. The hold lets the reliable handshake finish first.
+constexpr auto kSyncHold = std::chrono::milliseconds(500);
+
 // Publishes ObserverReady once this process's readers have matched every writer of what the
-// trace reads, again every 100 ms until the first episode starts: the target's reader may itself
-// drop a sample that reaches it before it has matched this writer.
+// trace reads for kSyncHold, again every 100 ms until the first episode starts: the target's
+// reader may itself drop a sample that reaches it before it has matched this writer.
 void AnnounceReady(bus::TopicPublisher<bus::ObserverReady>& pub, const TraceCollector& trace,
                    const bus::TopicSubscriber<bus::TargetState>& truth,
-                   const bus::TopicSubscriber<bus::TargetEstimate>& estimate,
-                   std::optional<Clock::time_point>& last) {
+                   const bus::TopicSubscriber<bus::TargetEstimate>& estimate, ReadyState& st) {
   const int matched =
       trace.WritersMatched() + truth.MatchedPublishers() + estimate.MatchedPublishers();
   const int expected = trace.WritersExpected() + 2;  // and the target's, the estimator's
   const auto now = Clock::now();
-  if (matched < expected || (last && now - *last < std::chrono::milliseconds(100))) return;
-  if (!last)
-    spdlog::info("trace: {} writers matched; announcing ready", matched);
-  last = now;
+  constexpr auto kNever = Clock::time_point::max();
+  if (matched < expected) {
+    st.matched_since = kNever;
+    return;
+  }
+  if (st.matched_since == kNever) st.matched_since = now;
+  if (now - st.matched_since < kSyncHold) return;
+  if (st.last != kNever && now - st.last < std::chrono::milliseconds(100)) return;
+  if (st.last == kNever)
+    spdlog::info("trace: {} writers matched for {} ms; announcing ready", matched,
+                 std::chrono::duration_cast<std::chrono::milliseconds>(kSyncHold).count());
+  st.last = now;
   bus::ObserverReady m;
   m.header = {0, 0, runtime::WallNowNs()};
   m.observer_id = 0;  // datri-launch
@@ -151,7 +171,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
   std::optional<bus::TopicPublisher<bus::ObserverReady>> ready_pub;
   if (sc.system.lockstep)
     ready_pub.emplace(bus->Publisher<bus::ObserverReady>(bus::kTopicObserverReady));
-  std::optional<Clock::time_point> last_ready;
+  ReadyState ready_state;
 
   RunProgress progress(sc, isatty(STDERR_FILENO));
   const auto started = Clock::now();
@@ -250,7 +270,7 @@ int Launch(const LaunchOptions& o, const std::string& self_path) {
           e.episode_id == episode)
         episode_ended = true;
     }
-    if (ready_pub && !seen_episode) AnnounceReady(*ready_pub, *trace, truth_sub, est_sub, last_ready);
+    if (ready_pub && !seen_episode) AnnounceReady(*ready_pub, *trace, truth_sub, est_sub, ready_state);
     const std::vector<bus::TargetState> truths = truth_sub.Take();
     const std::vector<bus::TargetEstimate> estimates = est_sub.Take();
     if (trace) trace->Take(truths, estimates);
