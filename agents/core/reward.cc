@@ -12,8 +12,11 @@ RewardTerms ComputeReward(const AgentView& view, int close_teammates, const Acti
                           const Action& prev_action, const RewardConfig& c,
                           const CameraConfig& camera, double dt, double tri_weight) {
   RewardTerms r;
-  if (view.tri.valid)
-    r.tri = tri_weight * c.s_tri / std::max(view.tri.sqrt_trace, c.tri_floor_m);
+  if (view.tri.valid) {
+    const double sigma = std::max(view.tri.sqrt_trace, c.tri_floor_m);
+    // p = 1 divides directly: eq. 15's value to the last bit, whatever pow's rounding.
+    r.tri = tri_weight * c.s_tri / (c.tri_exponent == 1.0 ? sigma : std::pow(sigma, c.tri_exponent));
+  }
   const AgentRecord& e = view.ego.record;
   if (view.ego.has_data && HasDetection(e)) {
     const double cu = 2.0 * e.u / camera.width_px - 1.0;

@@ -1,5 +1,6 @@
 // Per-agent reward (paper eqs. 15-18) from one reward-path view.
-//   r_tri  = w_tri * s_tri / max(sqrt(tr Sigma_X), tri_floor)   if the estimate exists, else 0
+//   r_tri  = w_tri * s_tri / max(sqrt(tr Sigma_X), tri_floor)^p   if the estimate exists, else 0
+//            (p = RewardConfig::tri_exponent, 1 in the paper)
 //   r_img  = s_ctr exp(-lambda_ctr |c - c0|) + s_sz exp(-lambda_sz |A - A_ref| / A_ref)
 //            with c the normalised box centre ([-1,1]^2, c0 = 0) and A the box area; 0 when the
 //            agent's own (held) detection is invalid

@@ -46,6 +46,10 @@ struct RewardConfig {
   RewardPath path = RewardPath::kPerception;
   double s_tri = 0.5;          // r_tri = s_tri / sqrt(tr Sigma_X), m, >= 0
   double tri_floor_m = 0.25;   // sqrt(tr Sigma) is floored here so r_tri <= s_tri / floor, m, > 0
+  // Precision exponent p (not in the paper; 1 = eq. 15): r_tri = s_tri / max(sqrt(tr Sigma), floor)^p
+  // (sqrt(tr Sigma) in metres). p > 1 pays more for a precise estimate relative to a merely valid
+  // one: the reward's relative slope is -p / sqrt(tr Sigma).
+  double tri_exponent = 1.0;   // [0.25, 4]
   double s_ctr = 0.2;          // centring weight, >= 0
   double lambda_ctr = 2.0;     // centring decay per normalised image unit, > 0
   double s_sz = 0.1;           // box-size weight, >= 0
@@ -93,6 +97,7 @@ void VisitFields(C& c, V& v) {
   v("path", c.path);
   v("s_tri", c.s_tri, Range(0.0, 1e6));
   v("tri_floor_m", c.tri_floor_m, Above(0.0));
+  v("tri_exponent", c.tri_exponent, Range(0.25, 4.0));
   v("s_ctr", c.s_ctr, Range(0.0, 1e6));
   v("lambda_ctr", c.lambda_ctr, Above(0.0));
   v("s_sz", c.s_sz, Range(0.0, 1e6));

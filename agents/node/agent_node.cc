@@ -514,20 +514,13 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
   prev_gstate_ = gstate_;
   prev_action_ = action_;
   if (!policy_) {
-    scripted_memory_.Sync(episode_.seed, k);
-    action_ = ScriptedAction(v, c.agent, c.reward, ScriptedConfig{}, &scripted_memory_);
-    // Actions are single precision on every interface (Transition, the simulator's buffers).
-    for (double& x : action_) x = static_cast<float>(x);
+    const std::array<float, kActionDim> s = ScriptedStep(v, k);
+    for (std::size_t i = 0; i < kActionDim; ++i) action_[i] = s[i];
     log_prob_ = kNoLogProb;
   } else {
     std::array<float, kActionDim> a{};
     // A residual policy corrects the scripted controller, which runs beside it with its memory.
-    base_action_ = {};
-    if (policy_->scripted_base()) {
-      scripted_memory_.Sync(episode_.seed, k);
-      const Action s = ScriptedAction(v, c.agent, c.reward, ScriptedConfig{}, &scripted_memory_);
-      for (std::size_t i = 0; i < kActionDim; ++i) base_action_[i] = static_cast<float>(s[i]);
-    }
+    base_action_ = policy_->scripted_base() ? ScriptedStep(v, k) : std::array<float, kActionDim>{};
     const float* b = policy_->scripted_base() ? base_action_.data() : nullptr;
     if (sample_) {
       // The executed (clipped) action and its log-probability under the clipped Gaussian, the
@@ -540,6 +533,15 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
     }
     for (std::size_t i = 0; i < kActionDim; ++i) action_[i] = a[i];
   }
+}
+
+std::array<float, kActionDim> AgentNode::ScriptedStep(const AgentView& v, int k) {
+  scripted_memory_.Sync(episode_.seed, k);
+  const Action s = ScriptedAction(v, sc_.env.agent, sc_.env.reward, ScriptedConfig{}, &scripted_memory_);
+  // Actions are single precision on every interface (Transition, the simulator's buffers).
+  std::array<float, kActionDim> out{};
+  for (std::size_t i = 0; i < kActionDim; ++i) out[i] = static_cast<float>(s[i]);
+  return out;
 }
 
 int AgentNode::Run() {

@@ -106,6 +106,8 @@ class AgentNode {
   bool LockstepComplete(std::uint32_t step) const;
   const AgentState& MateTruth(int j, std::uint32_t step) const;
   bool MateDetValid(int j, std::uint32_t step) const;
+  // The scripted controller's action at step k (its memory advanced to k), in single precision.
+  std::array<float, kActionDim> ScriptedStep(const AgentView& v, int k);
   void EncodeCriticState(const Detection& own_det, const bus::TargetState& ts,
                          const AgentView& view);
   void PublishTransition(const bus::TargetState& ts, double reward, bool terminated,

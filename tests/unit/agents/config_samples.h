@@ -27,6 +27,7 @@ inline RewardConfig NonDefaultReward() {
   r.path = RewardPath::kPrivileged;
   r.s_tri = 0.75;
   r.tri_floor_m = 0.3;
+  r.tri_exponent = 2.0;
   r.s_ctr = 0.25;
   r.lambda_ctr = 2.5;
   r.s_sz = 0.15;

@@ -7,6 +7,7 @@
 // granted without a held detection.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "agents/core/reward.h"
@@ -70,6 +71,33 @@ TEST(Reward, NoImageTermWithoutAHeldDetection) {
   view = ViewWithBox(640, 360, 20);
   view.ego.has_data = false;
   EXPECT_EQ(ComputeReward(view, 0, zero, zero, c, camera, 1.0 / 30, 1.0).img, 0.0);
+}
+
+// r_tri = w_tri s_tri / max(sqrt(tr Sigma), floor)^p by hand, above and below the floor: p = 1 is
+// eq. 15 exactly (bit for bit), p = 2 and 0.5 scale with the power of sigma, not of the reward.
+TEST(Reward, TriangulationTermFollowsItsPrecisionExponent) {
+  RewardConfig c;
+  c.s_tri = 0.4;
+  c.tri_floor_m = 0.5;
+  CameraConfig camera;
+  const Action zero{};
+  AgentView view;
+  view.tri.valid = true;
+  for (double sigma : {0.2, 0.5, 1.5, 3.0}) {
+    view.tri.sqrt_trace = sigma;
+    const double s = std::max(sigma, 0.5);
+    c.tri_exponent = 1.0;
+    EXPECT_EQ(ComputeReward(view, 0, zero, zero, c, camera, 1.0 / 30, 0.8).tri, 0.8 * 0.4 / s);
+    c.tri_exponent = 2.0;
+    EXPECT_NEAR(ComputeReward(view, 0, zero, zero, c, camera, 1.0 / 30, 0.8).tri,
+                0.8 * 0.4 / (s * s), 1e-14) << "sigma " << sigma;
+    c.tri_exponent = 0.5;
+    EXPECT_NEAR(ComputeReward(view, 0, zero, zero, c, camera, 1.0 / 30, 0.8).tri,
+                0.8 * 0.4 / std::sqrt(s), 1e-14) << "sigma " << sigma;
+  }
+  view.tri.valid = false;
+  c.tri_exponent = 2.0;
+  EXPECT_EQ(ComputeReward(view, 0, zero, zero, c, camera, 1.0 / 30, 0.8).tri, 0.0);
 }
 
 }  // namespace

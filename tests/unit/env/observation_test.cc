@@ -175,6 +175,17 @@ TEST(Observation, PolicyLayoutMismatchNamesTheBlock) {
             std::string::npos);
 }
 
+// An optional block of `width` values inserted before the previous action: everything else of
+// `with` is `plain`'s, in order. Returns where the block starts.
+std::size_t ExpectBlockBeforePreviousAction(const std::vector<float>& with,
+                                            const std::vector<float>& plain, std::size_t width) {
+  EXPECT_EQ(with.size(), plain.size() + width);
+  const std::size_t at = plain.size() - kActionDim;
+  for (std::size_t k = 0; k < at; ++k) EXPECT_EQ(with[k], plain[k]) << k;
+  for (std::size_t k = 0; k < kActionDim; ++k) EXPECT_EQ(with[at + width + k], plain[at + k]) << k;
+  return at;
+}
+
 TEST(Observation, TrackBlockEncodesTheHandComputedValues) {
   AgentView v = HandView();
   AgentConfig agent;
@@ -190,10 +201,8 @@ TEST(Observation, TrackBlockEncodesTheHandComputedValues) {
   // Without a track: nine zeros between the triangulation and the previous action, the rest as
   // without the switch.
   EncodeFrame(v, agent, oc, rc, o.data());
-  const std::size_t at = plain.size() - kActionDim;
-  for (std::size_t k = 0; k < at; ++k) EXPECT_EQ(o[k], plain[k]) << k;
+  const std::size_t at = ExpectBlockBeforePreviousAction(o, plain, 9);
   for (std::size_t k = 0; k < 9; ++k) EXPECT_EQ(o[at + k], 0.0f) << k;
-  for (std::size_t k = 0; k < kActionDim; ++k) EXPECT_EQ(o[at + 9 + k], plain[at + k]) << k;
   // A track 50 m east of the ego record at (10, -20, 30), moving (3, -6, 1) m/s, sigma 10 m,
   // its newest record 0.25 s old.
   v.track.valid = true;
@@ -233,9 +242,7 @@ TEST(Observation, NearestMateBlockEncodesTheHandComputedValues) {
   ASSERT_EQ(layout[layout.size() - 2].name, "nearest_mate");
   std::vector<float> o(static_cast<std::size_t>(FrameDim(3, oc)));
   EncodeFrame(v, agent, oc, rc, o.data());
-  const std::size_t at = plain.size() - kActionDim;
-  for (std::size_t k = 0; k < at; ++k) EXPECT_EQ(o[k], plain[k]) << k;
-  for (std::size_t k = 0; k < kActionDim; ++k) EXPECT_EQ(o[at + 8 + k], plain[at + k]) << k;
+  const std::size_t at = ExpectBlockBeforePreviousAction(o, plain, 8);
   const DynamicsConfig& d = agent.dynamics;
   const double want[8] = {1, 0, 1, 0, 12.0 / 20.0, -3.0 / d.vel_xy_scale, 2.0 / d.vel_xy_scale,
                           1.0 / d.vel_z_scale};
