@@ -520,8 +520,9 @@ void AgentNode::StepTo(const bus::TargetState& ts) {
   } else {
     std::array<float, kActionDim> a{};
     // A residual policy corrects the scripted controller, which runs beside it with its memory.
-    base_action_ = policy_->scripted_base() ? ScriptedStep(v, k) : std::array<float, kActionDim>{};
-    const float* b = policy_->scripted_base() ? base_action_.data() : nullptr;
+    const bool residual = policy_->scripted_base();
+    base_action_ = residual ? ScriptedStep(v, k) : std::array<float, kActionDim>{};
+    const float* b = residual ? base_action_.data() : nullptr;
     if (sample_) {
       // The executed (clipped) action and its log-probability under the clipped Gaussian, the
       // convention the trainers evaluate (agents/core/policy.h, ClippedGaussianLogProb).
