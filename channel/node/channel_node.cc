@@ -1,5 +1,8 @@
 #include "channel/node/channel_node.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -34,6 +37,45 @@ void AddCounters(StreamCounters& a, const StreamCounters& b) {
   a.discarded_stale += b.discarded_stale;
 }
 }  // namespace
+
+StatsSender::StatsSender(bus::TopicPublisher<bus::ChannelStats>& pub)
+    : pub_(pub), thread_([this] { Loop(); }) {}
+
+StatsSender::~StatsSender() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  thread_.join();
+}
+
+void StatsSender::Send(std::vector<bus::ChannelStats> batch) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queued_ = std::move(batch);
+    has_batch_ = true;
+  }
+  wake_.notify_one();
+}
+
+void StatsSender::Loop() {
+  // The channel may run at a real-time policy (system.channel_realtime_priority), which this
+  // thread inherits: statistics wait for the releases, not the other way round.
+  sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+  std::vector<bus::ChannelStats> batch;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return has_batch_ || stop_; });
+      if (!has_batch_) return;
+      batch.swap(queued_);
+      has_batch_ = false;
+    }
+    for (const bus::ChannelStats& s : batch) pub_.Publish(s);
+  }
+}
 
 ChannelNode::ChannelNode(const runtime::Scenario& scenario, bus::Bus& bus)
     : sc_(scenario),
@@ -247,6 +289,8 @@ void ChannelNode::WaitForInputOrRelease(std::uint64_t seen, Clock::time_point la
 }
 
 void ChannelNode::PublishStats() {
+  std::vector<bus::ChannelStats> batch;
+  batch.reserve(links_.size());
   for (const Link& l : links_) {
     StreamCounters c = l.total;
     AddCounters(c, l.stream->counters());
@@ -263,8 +307,9 @@ void ChannelNode::PublishStats() {
     s.latency_p50_ns = static_cast<std::int64_t>(l.latency_s.Percentile(50) * 1e9);
     s.latency_p99_ns = static_cast<std::int64_t>(l.latency_s.Percentile(99) * 1e9);
     s.mean_aoi_ns = l.aoi_n ? static_cast<std::int64_t>(l.aoi_sum / l.aoi_n * 1e9) : 0;
-    stats_pub_.Publish(s);
+    batch.push_back(std::move(s));
   }
+  stats_sender_.Send(std::move(batch));
 }
 
 void ChannelNode::Resume() {

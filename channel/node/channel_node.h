@@ -29,10 +29,13 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "agents/core/base/log_histogram.h"
@@ -42,6 +45,28 @@
 #include "idl/runtime/pairing.h"
 
 namespace datri::channel {
+
+// Publishes batches of ChannelStats from a thread of its own, at the time-sharing policy: one
+// batch is a sample per link (272 at 16 agents, about 8 ms of writes with Fast DDS), and written
+// from the release loop it held up every packet due meanwhile. The samples are running totals,
+// so a batch still queued when the next comes is replaced, not sent.
+class StatsSender {
+ public:
+  explicit StatsSender(bus::TopicPublisher<bus::ChannelStats>& pub);
+  ~StatsSender();  // sends the queued batch, then joins
+  StatsSender(const StatsSender&) = delete;
+  StatsSender& operator=(const StatsSender&) = delete;
+  void Send(std::vector<bus::ChannelStats> batch);
+
+ private:
+  void Loop();
+  bus::TopicPublisher<bus::ChannelStats>& pub_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<bus::ChannelStats> queued_;
+  bool has_batch_ = false, stop_ = false;
+  std::thread thread_;
+};
 
 class ChannelNode {
  public:
@@ -104,6 +129,7 @@ class ChannelNode {
   Outlet MakeOutlet(bus::Bus& bus, std::uint32_t dst);
   std::vector<Outlet> outlets_;  // by receiver: agents 0..C-1, then the estimator
   bus::TopicPublisher<bus::ChannelStats> stats_pub_;
+  StatsSender stats_sender_{stats_pub_};  // after stats_pub_: destroyed before it
   std::vector<Link> links_;  // links_[src * (n_) + k], k over the n_ - 1 agents + estimator
   bool in_episode_ = false;
   bus::Episode episode_{};

@@ -26,6 +26,10 @@
 //     channel_nice: -10        # scheduling priority of datri-channel, [-20, 19]; 0 leaves it
 //                              # (a negative value needs root or CAP_SYS_NICE; without them the
 //                              # channel says so and runs at the default)
+//     channel_realtime_priority: 10  # SCHED_FIFO priority of datri-channel's threads, [0, 99];
+//                              # 0 leaves the time-sharing scheduler (and channel_nice) alone.
+//                              # Needs root or CAP_SYS_NICE; without, the channel says so and
+//                              # keeps channel_nice
 //     security:                # DDS Security, builtin plugins (deploy/README.md, "DDS Security")
 //       enabled: false         # authenticated, access-controlled, encrypted participants
 //       dir: certs             # what deploy/security/make-certs.sh wrote (relative: to the file)
@@ -112,6 +116,10 @@ struct SystemConfig {
   // The emulator's release times are the experiment's: on a host shared with the agents it is
   // scheduled ahead of them (at 16 agents on 2 cores it otherwise waits on the run queue).
   int channel_nice = -10;
+  // Nice only weighs the channel's share of the CPU: a waking channel thread still waits for
+  // the running agent's slice to end (milliseconds at 16 agents on 2 cores). A real-time
+  // policy preempts at once; the channel sleeps between releases, so it takes little CPU.
+  int channel_realtime_priority = 10;
   SecurityConfig security;
 
   bool operator==(const SystemConfig&) const = default;
@@ -163,6 +171,7 @@ void VisitFields(C& s, V& v) {
   });
   v("max_restarts", s.max_restarts, Range(1, 100));
   v("channel_nice", s.channel_nice, Range(-20, 19));
+  v("channel_realtime_priority", s.channel_realtime_priority, Range(0, 99));
   v("security", s.security, [&s](std::string_view field, const SecurityConfig& security) {
     CheckSecuredSystem(std::string(field) + ".enabled", security.enabled, s);
   });

@@ -99,6 +99,7 @@ runtime::Scenario NonDefaultScenario() {
   y.restart = runtime::Restart::kOnFailure;
   y.max_restarts = 5;
   y.channel_nice = 5;
+  y.channel_realtime_priority = 0;
   y.security = {true, "certs"};
   return s;
 }
@@ -173,6 +174,8 @@ TEST(ScenarioConfig, ErrorsNameTheFullPath) {
             "system.max_restarts: value 0 outside valid range [1, 100]");
   EXPECT_EQ(ScenarioError("system: {channel_nice: -21}"),
             "system.channel_nice: value -21 outside valid range [-20, 19]");
+  EXPECT_EQ(ScenarioError("system: {channel_realtime_priority: 100}"),
+            "system.channel_realtime_priority: value 100 outside valid range [0, 99]");
   EXPECT_EQ(ScenarioError("system: {dds_override: {agent_1: cyclonedds}, security: {enabled: true}}"),
             "system.security.enabled: DDS Security needs one vendor for every process, but agent_1 "
             "uses cyclonedds and the others fastdds: secured Fast DDS 2.9 and Cyclone DDS 0.10 "
