@@ -11,7 +11,8 @@
 //   writes  datri/lockstep/step_done      lockstep: per receiver and step, packets released
 //   writes  datri/channel_stats           per link, every 0.5 s wall: sent (transmitted),
 //                                         dropped (loss + overflow), delivered, latency
-//                                         p50/p99 and mean AoI in SIMULATED ns
+//                                         p50/p99 and mean AoI in SIMULATED ns (written by
+//                                         StatsSender's thread, off the release loop)
 //
 // Per link a world::RecordStream (inter-agent profile, seeded by world::StreamSeed) on simulated
 // time of the episode (see idl/runtime/scenario.h); the AgentState and Detection of one step

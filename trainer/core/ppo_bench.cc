@@ -5,7 +5,10 @@
 // bound (the tails are evaluated only there); BM_GaussianLogProb: the plain density, for scale
 // (both on one torch thread).
 // BM_ActorSequence/N: the GRU actor over the chunk (encoder, unrolled GRU, head) on N torch
-// threads.
+// threads; gemm_flops counts its matrix products (forward and backward), so the rate says how
+// near the update runs to what the machine's products give.
+// BM_Matmul/R/N: one [R x 64] x [64 x 192] product (the GRU's gate shape: R = 16384 the input
+// projection of the whole chunk, R = 512 the hidden product of one step) on N torch threads.
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
@@ -66,8 +69,38 @@ void BM_ActorSequence(benchmark::State& state) {
     actor->Sequence(obs, starts, h0).sum().backward();
     benchmark::DoNotOptimize(actor->log_std.data_ptr<float>());
   }
+  // Multiply-adds per sample of the forward products; the backward pass does two products per
+  // forward one (input and weight gradients) except the first layer's input gradient (the
+  // observation needs none). Two flops per multiply-add.
+  const double w = c.encoder_width, h = c.gru_hidden;
+  const double first = obs_dim * w;
+  const double fwd = first + (c.encoder_layers - 1) * w * w + w * 3 * h + h * 3 * h + h * kDims;
+  const double flops = 2.0 * (3.0 * fwd - first) * static_cast<double>(kL * kChunks);
+  state.counters["gemm_flops"] = benchmark::Counter(
+      flops * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ActorSequence)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ActorSequence)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_Matmul(benchmark::State& state) {
+  const int64_t rows = state.range(0);
+  torch::set_num_threads(static_cast<int>(state.range(1)));
+  torch::manual_seed(1);
+  const torch::Tensor x = torch::randn({rows, 64});
+  const torch::Tensor w = torch::randn({192, 64});
+  for (auto _ : state) {
+    const torch::Tensor y = torch::mm(x, w.t());
+    benchmark::DoNotOptimize(y.data_ptr<float>());
+  }
+  state.counters["gemm_flops"] = benchmark::Counter(
+      2.0 * static_cast<double>(rows * 64 * 192) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Matmul)
+    ->Args({16384, 1})
+    ->Args({512, 1})
+    ->Args({16384, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace datri::trainer

@@ -43,8 +43,13 @@ void BM_VecEnvStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()) * envs,
                          benchmark::Counter::kIsRate);
 }
-// envs, threads, privileged (both paths), paper world, tracker
+// envs, threads, privileged (both paths), paper world, tracker. The 64- and 256-world rows hold
+// the same work in less memory (about 61 kB a world, 40 kB of it the record streams: 64 and 256
+// worlds fit a 32 MB L3 cache, 1024 do not): their difference from the 1024-world row is what
+// the memory traffic costs.
 BENCHMARK(BM_VecEnvStep)
+    ->Args({64, 1, 1, 1, 0})
+    ->Args({256, 1, 1, 1, 0})
     ->Args({1024, 1, 1, 1, 1})
     ->Args({1024, 1, 1, 0, 1})
     ->Args({1024, 1, 1, 1, 0})
