@@ -114,6 +114,14 @@ target_compile_definitions(integration_rogue_input_test PRIVATE
 add_test(NAME integration_rogue_input COMMAND integration_rogue_input_test)
 set_tests_properties(integration_rogue_input PROPERTIES LABELS "integration;fault" TIMEOUT 120)
 
+# datri-channel's statistics thread: whole batches, in order, the last one sent (in-process bus,
+# domains 181-182).
+add_executable(integration_stats_sender_test stats_sender_test.cc)
+datri_target_defaults(integration_stats_sender_test)
+target_link_libraries(integration_stats_sender_test PRIVATE datri_channel_node GTest::gtest_main)
+add_test(NAME integration_stats_sender COMMAND integration_stats_sender_test)
+set_tests_properties(integration_stats_sender PROPERTIES LABELS "integration" TIMEOUT 60)
+
 # One lost TargetState does not stall the estimator's live output (wall clock, in-process bus,
 # domain 173).
 add_executable(integration_lost_truth_test lost_truth_test.cc)
