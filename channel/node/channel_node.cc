@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <thread>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -38,8 +39,8 @@ void AddCounters(StreamCounters& a, const StreamCounters& b) {
 }
 }  // namespace
 
-StatsSender::StatsSender(bus::TopicPublisher<bus::ChannelStats>& pub)
-    : pub_(pub), thread_([this] { Loop(); }) {}
+StatsSender::StatsSender(bus::TopicPublisher<bus::ChannelStats> pub)
+    : pub_(std::move(pub)), thread_([this] { Loop(); }) {}
 
 StatsSender::~StatsSender() {
   {
@@ -83,7 +84,7 @@ ChannelNode::ChannelNode(const runtime::Scenario& scenario, bus::Bus& bus)
       episode_sub_(bus.Subscriber<bus::Episode>(bus::kTopicEpisode)),
       state_sub_(bus.Subscriber<bus::AgentState>(bus::kTopicAgentState)),
       det_sub_(bus.Subscriber<bus::Detection>(bus::kTopicDetection)),
-      stats_pub_(bus.Publisher<bus::ChannelStats>(bus::kTopicChannelStats)),
+      stats_sender_(bus.Publisher<bus::ChannelStats>(bus::kTopicChannelStats)),
       step_done_pub_(bus.Publisher<bus::StepDone>(bus::kTopicStepDone)),
       episode_gate_(scenario) {
   if (sc_.system.network != runtime::Network::kEmulated)

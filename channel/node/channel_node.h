@@ -53,7 +53,7 @@ namespace datri::channel {
 // so a batch still queued when the next comes is replaced, not sent.
 class StatsSender {
  public:
-  explicit StatsSender(bus::TopicPublisher<bus::ChannelStats>& pub);
+  explicit StatsSender(bus::TopicPublisher<bus::ChannelStats> pub);
   ~StatsSender();  // sends the queued batch, then joins
   StatsSender(const StatsSender&) = delete;
   StatsSender& operator=(const StatsSender&) = delete;
@@ -61,7 +61,7 @@ class StatsSender {
 
  private:
   void Loop();
-  bus::TopicPublisher<bus::ChannelStats>& pub_;
+  bus::TopicPublisher<bus::ChannelStats> pub_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::vector<bus::ChannelStats> queued_;
@@ -129,8 +129,7 @@ class ChannelNode {
   };
   Outlet MakeOutlet(bus::Bus& bus, std::uint32_t dst);
   std::vector<Outlet> outlets_;  // by receiver: agents 0..C-1, then the estimator
-  bus::TopicPublisher<bus::ChannelStats> stats_pub_;
-  StatsSender stats_sender_{stats_pub_};  // after stats_pub_: destroyed before it
+  StatsSender stats_sender_;
   std::vector<Link> links_;  // links_[src * (n_) + k], k over the n_ - 1 agents + estimator
   bool in_episode_ = false;
   bus::Episode episode_{};

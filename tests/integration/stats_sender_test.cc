@@ -37,9 +37,8 @@ std::unique_ptr<bus::Bus> InprocBus(std::uint32_t domain) {
 TEST(StatsSender, SendsTheQueuedBatchWholeBeforeItGoes) {
   auto b = InprocBus(181);
   auto sub = b->Subscriber<bus::ChannelStats>(bus::kTopicChannelStats);
-  auto pub = b->Publisher<bus::ChannelStats>(bus::kTopicChannelStats);
   {
-    StatsSender sender(pub);
+    StatsSender sender(b->Publisher<bus::ChannelStats>(bus::kTopicChannelStats));
     sender.Send(Batch(7));
   }
   const std::vector<bus::ChannelStats> got = sub.Take();
@@ -50,10 +49,9 @@ TEST(StatsSender, SendsTheQueuedBatchWholeBeforeItGoes) {
 TEST(StatsSender, SendsWholeBatchesInOrderEndingWithTheLast) {
   auto b = InprocBus(182);
   auto sub = b->Subscriber<bus::ChannelStats>(bus::kTopicChannelStats);
-  auto pub = b->Publisher<bus::ChannelStats>(bus::kTopicChannelStats);
   constexpr int kBatches = 20;  // 5440 samples: within the topic's 8192 a subscriber keeps
   {
-    StatsSender sender(pub);
+    StatsSender sender(b->Publisher<bus::ChannelStats>(bus::kTopicChannelStats));
     for (int i = 0; i < kBatches; ++i) sender.Send(Batch(i));
   }
   const std::vector<bus::ChannelStats> got = sub.Take();

@@ -7,8 +7,9 @@
 // BM_ActorSequence/N: the GRU actor over the chunk (encoder, unrolled GRU, head) on N torch
 // threads; gemm_flops counts its matrix products (forward and backward), so the rate says how
 // near the update runs to what the machine's products give.
-// BM_Matmul/R/N: one [R x 64] x [64 x 192] product (the GRU's gate shape: R = 16384 the input
-// projection of the whole chunk, R = 512 the hidden product of one step) on N torch threads.
+// BM_Matmul/R/N: one [R x H] x [H x 3H] product, H = gru_hidden (the GRU's gate shape: R = 16384
+// the input projection of the whole chunk, R = 512 the hidden product of one step) on N torch
+// threads.
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
@@ -82,23 +83,23 @@ void BM_ActorSequence(benchmark::State& state) {
 BENCHMARK(BM_ActorSequence)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_Matmul(benchmark::State& state) {
-  const int64_t rows = state.range(0);
+  const int64_t rows = state.range(0), h = TrainConfig{}.gru_hidden;
   torch::set_num_threads(static_cast<int>(state.range(1)));
   torch::manual_seed(1);
-  const torch::Tensor x = torch::randn({rows, 64});
-  const torch::Tensor w = torch::randn({192, 64});
+  const torch::Tensor x = torch::randn({rows, h});
+  const torch::Tensor w = torch::randn({3 * h, h});
   for (auto _ : state) {
     const torch::Tensor y = torch::mm(x, w.t());
     benchmark::DoNotOptimize(y.data_ptr<float>());
   }
   state.counters["gemm_flops"] = benchmark::Counter(
-      2.0 * static_cast<double>(rows * 64 * 192) * static_cast<double>(state.iterations()),
+      2.0 * static_cast<double>(rows * h * 3 * h) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Matmul)
-    ->Args({16384, 1})
-    ->Args({512, 1})
-    ->Args({16384, 2})
+    ->Args({kL * kChunks, 1})
+    ->Args({kChunks, 1})
+    ->Args({kL * kChunks, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
